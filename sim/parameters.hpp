@@ -1,0 +1,72 @@
+// Every behavioural constant of the model, in one place, each with its source.
+// A scenario may override any of them under `settings.model:` (scenarios/README.md);
+// these are the defaults. Units are in the names or the ///< comments.
+#pragma once
+
+namespace ava {
+
+struct ModelParameters {
+  // --- Saccade latency (seed ch. 3) -------------------------------------------
+  double express_latency_s = 0.100;  ///< s; attention not engaged: express saccades ~100 ms (seed ch. 3, Fisher 1986; Fischer and Ramsperger 1984)
+  double engaged_latency_s = 0.200;  ///< s; attending a task: ~200 ms (seed ch. 3, Fisher 1986)
+  double latency_cv = 0.10;          ///< coefficient of variation of latency, LATER model: 1/latency normal (Carpenter and Williams 1995); 0 = fixed latencies
+  double min_latency_s = 0.080;      ///< s; floor of a drawn latency: the 80-100 ms that cannot be cancelled (Fischer and Ramsperger 1984)
+  double non_labile_s = 0.080;       ///< s; last part of a latency that cannot be cancelled (Fischer and Ramsperger 1984: 80-100 ms)
+  double latency_per_competing_item_s = 0.025;  ///< s per item beyond the first on IntentionList+PList: "response time grows with the number of events vying" (seed ch. 3, Hirst 1986); the value is this model's choice
+  double divided_attention_plist_s = 0.025;     ///< s per PList item added to task-target latency under visual search or parallel tasks (seed 4.2); model's choice
+
+  // --- Saccade duration: main sequence --------------------------------------------
+  double saccade_ms_per_deg = 2.2;   ///< ms/deg (Carpenter 1988, main sequence)
+  double saccade_intercept_ms = 21;  ///< ms (Carpenter 1988)
+
+  // --- Fixations -------------------------------------------------------------------
+  double min_fixation_s = 0.100;     ///< s; fixations last 100-2000 ms (ISO 15007); gaze cannot be redirected earlier
+  double spontaneous_dwell_s = 0.200;  ///< s; with express latency gives ~300 ms scene-viewing fixations (Rayner 1998: ~330 ms)
+  double min_pursuit_s = 0.400;      ///< s; a tracked object holds the gaze at least this long before GazeNet re-decides; model's choice
+  double pursuit_max_speed_deg_s = 30.0;  ///< deg/s; above this pursuit falls behind, catch-up saccades (Bahill 1983)
+  double catch_up_threshold_deg = 2.0;    ///< deg; position error that triggers a catch-up saccade; model's choice
+  double foveal_refresh_deg = 2.5;   ///< deg; a monitored site within this angle of a fixation counts as seen (half the 5 deg central field, DELMIA)
+
+  // --- Motion in the periphery (seed 4.2.3, Yarbus 1967) ----------------------------
+  double motion_min_visible_s = 0.15;        ///< s; visible longer than this (seed 4.2.3, Yarbus 1967)
+  double motion_min_speed_arcmin_s = 1.0;    ///< arcmin/s; faster than this (seed 4.2.3, Yarbus 1967)
+
+  // --- Head-eye coordination (seed Appendix A) -------------------------------------
+  double head_threshold_h_deg = 20.0;  ///< deg; larger horizontal shifts move the head (seed App. A; Freedman and Sparks 1997)
+  double head_threshold_v_deg = 10.0;  ///< deg; larger vertical shifts move the head (seed App. A)
+  double head_speed_deg_s = 120.0;     ///< deg/s mean head speed in a combined shift; Freedman and Sparks 1997 report peaks 100-400 deg/s; model's choice
+
+  // --- Monitoring (seed 4.2.1, 4.2.7) -----------------------------------------------
+  double goal_threshold_frames = 100;   ///< frames; locomotion glances at the goal every 100 frames (seed 4.2.7)
+  double ground_threshold_frames = 200; ///< frames; and at the ground every 200 (seed 4.2.7)
+  double slippery_ground_threshold_frames = 50;  ///< frames; "the threshold is reduced" on slippery ground (seed 4.2.1); value model's choice
+  double uneven_ground_threshold_frames = 100;   ///< frames; same for uneven ground; model's choice
+  double ground_lookahead_m = 1.5;      ///< m ahead of the feet; about two steps (Patla and Vickers 1997)
+  double monitor_threshold_frames = 90; ///< frames; default memory-uncertainty threshold of a monitor request; model's choice
+  double limit_factor = 0.5;            ///< threshold multiplier while a limit condition holds (seed 4.2.1, Moray 1993: more frequent near a limit); model's choice
+  double avoid_distance_m = 1.0;        ///< m; avoid figures attended only this close (seed 4.2.7)
+  double avoid_repost_frames = 30;      ///< frames; a LimitNet re-posts while its condition holds at most this often; model's choice
+  double reach_repost_frames = 15;      ///< frames; grasp sites re-posted "at periodic intervals" while the reach is active (seed 4.2.2); model's choice
+
+  // --- Expectation (seed 4.2.6) -----------------------------------------------------
+  double expectation_progress = 0.9;    ///< fraction of a reach or walk done when the expectation flag is set for a novice (confidence 0); confidence c sets it at 0.9*(1-c) (seed 4.2.6)
+
+  // --- Motor side ------------------------------------------------------------------------
+  double fitts_a_s = 0.05;       ///< s; Fitts' law intercept, within the ranges MacKenzie 1992 reviews
+  double fitts_b_s = 0.12;       ///< s/bit; Fitts' law slope, within the ranges MacKenzie 1992 reviews
+  double grasp_width_m = 0.05;   ///< m; target width W in Fitts' law when a site gives none; model's choice
+  double arm_reach_m = 0.75;     ///< m; shoulder to grasp site at most; adult arm length (NASA-STD-3000 anthropometry, ~50th percentile)
+  double stop_distance_m = 0.45; ///< m; a walk ends this far from the goal's footprint; model's choice
+  double body_radius_m = 0.25;   ///< m; agent's footprint for path planning and collisions; model's choice
+
+  // --- Visual search (seed 4.2.4, Rao et al. 1996) ------------------------------------
+  double search_error_ratio = 0.4;   ///< each search saccade leaves this fraction of the remaining error (progressively more accurate, Rao et al. 1996); model's choice
+  double search_noise_deg = 1.0;     ///< deg; SD of landing noise per search saccade; model's choice
+  double search_scan_step_deg = 30.0;///< deg between scan positions while the target is out of view; model's choice
+
+  // --- Spontaneous looking / inhibition of return (seed ch. 3, 4.2.5) ---------------------
+  double inhibition_of_return_s = 3.0;  ///< s; a location looked at is suppressed this long: inhibition sets in after 300 ms (seed ch. 3, Posner et al. 1985) and lasts about 3 s (Samuel and Kat 2003)
+  int spontaneous_candidates = 5;          ///< locations visited in succession per snapshot (seed Fig. 4.3); model's choice
+};
+
+}  // namespace ava

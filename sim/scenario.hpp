@@ -1,0 +1,197 @@
+// The scenario model: everything a run needs, fixed for the run (MuJoCo's mjModel).
+// Built only by load_scenario (sim/loader.hpp), which either returns a complete,
+// checked Scenario or throws ScenarioError; there is no half-built Scenario.
+// Names live here; hot per-frame state (sim/state.hpp) refers to indices.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/expr.hpp"
+#include "sim/math.hpp"
+#include "sim/parameters.hpp"
+
+namespace ava {
+
+/// Where in the scenario file something was written (1-based), for messages.
+struct SourceLoc {
+  int line = 0;
+  int column = 0;
+};
+
+struct Color {
+  double r = 0.5, g = 0.5, b = 0.5;  ///< each [0, 1]
+};
+
+enum class Shape : std::uint8_t { Box, Sphere, Cylinder, Plane, Mesh };
+
+/// A named point in a figure's own frame ("traffic_light.yellow").
+struct Site {
+  std::string name;       ///< full name "figure.site"
+  std::string short_name; ///< "site"
+  int figure = -1;
+  Vec3 local = Vec3::Zero();  ///< m, in the figure's frame
+};
+
+/// A figure's discrete state over time: a timed sequence and/or condition rules.
+/// Rules are checked in order each frame; the first whose condition holds wins;
+/// otherwise the timed sequence gives the state.
+struct StateSchedule {
+  std::vector<std::string> names;  ///< every state the figure can be in; index = state id
+  struct Timed {
+    int state = 0;
+    double from_s = 0.0;  ///< s [>= 0], entries sorted by from_s, first at 0
+  };
+  std::vector<Timed> timed;
+  struct Rule {
+    int state = 0;
+    Expr when;
+  };
+  std::vector<Rule> rules;
+  double cycle_s = 0.0;  ///< s; > 0 repeats the timed sequence with this period
+};
+
+/// Motion along waypoints, positions linearly interpolated in time.
+struct Motion {
+  struct Waypoint {
+    double t_s = 0.0;     ///< s [>= 0], strictly increasing
+    Vec3 position = Vec3::Zero();  ///< m, world frame, of the figure's origin
+  };
+  std::vector<Waypoint> waypoints;  ///< empty: the figure does not move on its own
+  bool loop = false;                ///< restart at the first waypoint after the last
+};
+
+struct Figure {
+  std::string name;
+  Shape shape = Shape::Box;
+  /// Box: full extents (x, y, z). Sphere: radius in x. Cylinder: radius in x,
+  /// height in z. Plane: extents in x and y (z ignored). Mesh: bounding box
+  /// extents as read from the file. Metres, each > 0.
+  Vec3 size = Vec3::Ones();
+  std::string mesh_path;     ///< Shape::Mesh only, resolved against the scenario's folder
+  Vec3 position = Vec3::Zero();  ///< m, world frame; box/cylinder/mesh origin at the centre of its base
+  double yaw_deg = 0.0;      ///< rotation about +z, degrees, counter-clockwise
+  Color color;
+  std::vector<int> sites;    ///< into Scenario::sites
+  StateSchedule states;      ///< names empty: stateless
+  Motion motion;
+  bool obstacle = false;     ///< walls and the like: walks plan around it
+  int agent = -1;            ///< >= 0: this figure is that agent's body
+  SourceLoc loc;
+};
+
+/// A floor area: a polygon on the ground (counter-clockwise or not).
+struct Region {
+  std::string name;
+  std::vector<Vec2> polygon;  ///< m, >= 3 vertices
+  SourceLoc loc;
+};
+
+enum class TerrainKind : std::uint8_t { Slippery, Uneven };
+
+struct TerrainPatch {
+  std::string name;
+  TerrainKind kind = TerrainKind::Slippery;
+  int region = -1;                 ///< into Scenario::regions
+  double ground_threshold_frames = 0;  ///< frames (> 0); the locomotion ground threshold on this patch
+};
+
+struct JointLimits {
+  double eye_pan_deg = 35.0;   ///< +- deg eye in head; eye amplitude levels off near 35 deg (Freedman and Sparks 1997)
+  double eye_tilt_deg = 30.0;  ///< +- deg; model's choice within the +-50 deg oculomotor range
+  double head_pan_deg = 80.0;  ///< +- deg head on body (neck rotation; NASA-STD-3000 range of motion)
+  double head_tilt_deg = 45.0; ///< +- deg head flexion/extension (NASA-STD-3000)
+};
+
+struct FieldOfView {
+  double foveal_deg = 5.0;          ///< full angle of the central field (DELMIA: central 5 deg)
+  double peripheral_h_deg = 180.0;  ///< full horizontal angle about the line of sight (both eyes ~ 180-200)
+  double peripheral_v_deg = 100.0;  ///< full vertical angle (DELMIA: about 100 deg)
+};
+
+struct AgentSpec {
+  std::string name;
+  Vec3 position = Vec3::Zero();  ///< m, feet on the ground
+  double heading_deg = 0.0;      ///< pan convention of sim/math.hpp: 0 = +y, positive = left
+  double eye_height_m = 1.65;    ///< m [0.3, 2.5]
+  double ipd_m = 0.063;          ///< m, inter-pupil distance (Dodgson 2004: adult mean 63 mm)
+  double walk_speed_mps = 1.3;   ///< m/s (0, 3]; preferred walking speed ~1.3 m/s (Bohannon 1997)
+  JointLimits limits;
+  FieldOfView fov;
+  double distractibility = 0.2;  ///< D in [0, 1]: probability of looking at PList while IntentionList is busy (seed Fig. 4.3)
+  double confidence = 0.0;       ///< [0, 1]: expertise; sets the expectation flag earlier (seed 4.2.6)
+  std::uint64_t seed = 0;        ///< mixed with the run seed
+  int figure = -1;               ///< this agent's body in Scenario::figures
+  SourceLoc loc;
+};
+
+enum class Action : std::uint8_t {
+  Walk, Reach, Grasp, Lift, PutDown, Pull, Push, Monitor, LimitMonitor, Search,
+};
+
+/// Where a request points: a figure, a site, or a fixed point.
+struct TargetRef {
+  enum class Kind : std::uint8_t { None, Figure, Site, Point };
+  Kind kind = Kind::None;
+  int index = -1;                ///< figure or site index
+  Vec3 point = Vec3::Zero();     ///< Kind::Point, m
+};
+
+/// An action request, the record of seed Figs. 4.5 and 4.7.
+struct Request {
+  int id = 0;                 ///< position in the file, 0-based
+  int agent = -1;
+  Action action = Action::Walk;
+  int object = -1;            ///< figure, -1 if none
+  TargetRef goal;             ///< walk destination; put down / reach goal (Fig. 4.5(e))
+  std::vector<int> sites;     ///< sites to attend (monitor) or grasp (reach)
+  std::vector<int> avoid;     ///< avoid figures: each gets a LimitNet (seed 4.2.7)
+  std::optional<Expr> limit;     ///< limit condition (seed Fig. 4.5(b))
+  std::optional<Expr> duration;  ///< duration condition: the net runs while it holds (seed Fig. 4.7)
+  bool parallel = false;      ///< starts with the previous request instead of after it
+  double threshold_frames = 0;        ///< monitor: memory-uncertainty threshold (frames, > 0)
+  double limit_threshold_frames = 0;  ///< monitor: threshold while the limit condition holds
+  double goal_threshold_frames = 0;   ///< walk: goal threshold
+  double ground_threshold_frames = 0; ///< walk: ground threshold on ordinary ground
+  double first_post_frames = 0;       ///< monitor/walk: frames after the start before the first post [>= 0]
+  std::vector<Vec2> path;     ///< walk: planned waypoints (ground plane) from the expected start to the goal
+  SourceLoc loc;
+};
+
+enum class ColorSpace : std::uint8_t { Rgb, Luv };
+
+struct Settings {
+  double frame_rate_hz = 30.0;   ///< frames per second (0, 1000]; 30 keeps the seed's frame numbers
+  double duration_s = 0.0;       ///< s; > 0 fixed length, else run until `end` or all requests done
+  std::optional<Expr> end;       ///< optional end condition
+  double max_duration_s = 600.0; ///< s; hard stop when neither is set
+  std::uint64_t seed = 1;        ///< default run seed (`--seed` overrides)
+  ColorSpace conspicuity_space = ColorSpace::Luv;  ///< colour space of the conspicuity measure
+  Color sky{0.62, 0.74, 0.90};   ///< background colour above the horizon
+  Color ground{0.45, 0.50, 0.40};///< background colour below it
+  ModelParameters model;
+};
+
+struct Scenario {
+  std::string path;          ///< as given on the command line
+  std::string sha256;        ///< of the file's bytes
+  Settings settings;
+  std::vector<Figure> figures;   ///< world figures, then one body per agent
+  std::vector<Site> sites;
+  std::vector<Region> regions;
+  std::vector<TerrainPatch> terrain;
+  std::vector<AgentSpec> agents;
+  std::vector<Request> requests;
+
+  int frame_count() const;                       ///< frames the run will take at most
+  double dt() const { return 1.0 / settings.frame_rate_hz; }
+  std::optional<int> find_figure(std::string_view name) const;
+  std::optional<int> find_site(std::string_view full_name) const;
+  std::optional<int> find_agent(std::string_view name) const;
+};
+
+const char* to_string(Action a);
+const char* to_string(Shape s);
+
+}  // namespace ava

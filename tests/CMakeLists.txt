@@ -1,0 +1,16 @@
+include(GoogleTest)
+# One executable per test file; tests/<layer>/test_<name>.cpp mirrors <layer>/.
+function(ava_add_tests layer libs)
+  file(GLOB files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/test_*.cpp)
+  foreach(f ${files})
+    get_filename_component(name ${f} NAME_WE)
+    set(target ${layer}_${name})
+    add_executable(${target} ${f})
+    target_link_libraries(${target} PRIVATE ${libs} GTest::gtest_main)
+    target_compile_definitions(${target} PRIVATE
+      AVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AVA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "DISPLAY=")
+  endforeach()
+endfunction()
+ava_add_tests(sim ava_sim)
+ava_add_tests(app ava_sim)
