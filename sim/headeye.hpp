@@ -25,6 +25,12 @@ struct HeadEyeState {
   PanTilt head;      ///< head on body, degrees
   PanTilt eye[2];    ///< each eye in the head, degrees: [Left], [Right]
   bool vor_on = true;///< off during the eye part of a combined shift (seed App. A)
+  /// World point the eyes are aimed at (m), kept by advance_shift and hold_gaze so that
+  /// hold_gaze can tell body/head motion (VOR, exact) from target motion (pursuit, speed
+  /// limited). has_aim false = unknown (mid-saccade or joints set by hand): hold_gaze then
+  /// takes the current line of sight. Reset it after setting joint angles directly.
+  bool has_aim = false;
+  Vec3 aim = Vec3::Zero();
 };
 
 /// Head geometry constants: neck base 0.10 m below and eyes 0.08 m in front of it.
@@ -42,7 +48,8 @@ PanTilt head_world(const BodyPose& body, const HeadEyeState& s);
 /// The displacements of seed Fig. A.1 for one frame: for each eye the pan/tilt
 /// that aligns it with the target from where it points now (theta), and for the
 /// head the pan/tilt that aligns the head (beta); `combined` when any eye needs
-/// more than the horizontal or vertical threshold.
+/// more than the horizontal or vertical threshold. beta is given even when not
+/// combined; Fig. A.1's "else beta = 0" is applied by plan_shift and hold_gaze.
 struct Displacements {
   PanTilt eye[2];
   PanTilt head;
@@ -69,7 +76,7 @@ ShiftPlan plan_shift(const BodyPose& body, const HeadEyeState& s, const Vec3& ta
 /// minimum-jerk profile to head_goal; after the saccade VOR is on and the eyes
 /// realign on the target every frame (counter-rotating while the head moves).
 /// Returns true once the eyes are on the target (within 0.5 deg or at a limit)
-/// and the saccade time is over.
+/// and the saccade and head times are over.
 bool advance_shift(HeadEyeState& s, const BodyPose& body, const Vec3& target, const ShiftPlan& plan,
                    double t_s, const JointLimits& lim, const ModelParameters& p);
 
@@ -81,6 +88,10 @@ bool advance_shift(HeadEyeState& s, const BodyPose& body, const Vec3& target, co
 /// head_speed_deg_s. All within joint limits.
 void hold_gaze(HeadEyeState& s, const BodyPose& body, const Vec3& target, double dt_s,
                const JointLimits& lim, const ModelParameters& p);
+
+/// Largest angle over both eyes between the line of sight and the direction from
+/// that eye to `target`, degrees: 0 when both eyes fixate it.
+double gaze_error_deg(const BodyPose& body, const HeadEyeState& s, const Vec3& target);
 
 /// Clamp joint angles to the limits.
 void clamp_to_limits(HeadEyeState& s, const JointLimits& lim);

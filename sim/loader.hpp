@@ -31,4 +31,7 @@ Scenario load_scenario(const std::string& path);
 /// resolve mesh files.
 Scenario load_scenario_text(std::string_view text, const std::string& path);
 
+/// SHA-256 of `bytes` as 64 lowercase hex digits (Scenario::sha256).
+std::string sha256_hex(std::string_view bytes);
+
 }  // namespace ava

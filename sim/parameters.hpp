@@ -34,7 +34,7 @@ struct ModelParameters {
   // --- Head-eye coordination (seed Appendix A) -------------------------------------
   double head_threshold_h_deg = 20.0;  ///< deg; larger horizontal shifts move the head (seed App. A; Freedman and Sparks 1997)
   double head_threshold_v_deg = 10.0;  ///< deg; larger vertical shifts move the head (seed App. A)
-  double head_speed_deg_s = 120.0;     ///< deg/s mean head speed in a combined shift; Freedman and Sparks 1997 report peaks 100-400 deg/s; model's choice
+  double head_speed_deg_s = 150.0;     ///< deg/s mean head speed in a combined shift: a minimum-jerk peak of 1.875x that, ~280 deg/s, within the 100-400 deg/s peaks of Freedman and Sparks 1997
 
   // --- Monitoring (seed 4.2.1, 4.2.7) -----------------------------------------------
   double goal_threshold_frames = 100;   ///< frames; locomotion glances at the goal every 100 frames (seed 4.2.7)

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "sim/expr.hpp"
@@ -104,7 +106,7 @@ struct JointLimits {
   double head_tilt_deg = 45.0; ///< +- deg head flexion/extension (NASA-STD-3000)
 };
 
-struct FieldOfView {
+struct VisualField {
   double foveal_deg = 5.0;          ///< full angle of the central field (DELMIA: central 5 deg)
   double peripheral_h_deg = 180.0;  ///< full horizontal angle about the line of sight (both eyes ~ 180-200)
   double peripheral_v_deg = 100.0;  ///< full vertical angle (DELMIA: about 100 deg)
@@ -118,7 +120,7 @@ struct AgentSpec {
   double ipd_m = 0.063;          ///< m, inter-pupil distance (Dodgson 2004: adult mean 63 mm)
   double walk_speed_mps = 1.3;   ///< m/s (0, 3]; preferred walking speed ~1.3 m/s (Bohannon 1997)
   JointLimits limits;
-  FieldOfView fov;
+  VisualField fov;
   double distractibility = 0.2;  ///< D in [0, 1]: probability of looking at PList while IntentionList is busy (seed Fig. 4.3)
   double confidence = 0.0;       ///< [0, 1]: expertise; sets the expectation flag earlier (seed 4.2.6)
   std::uint64_t seed = 0;        ///< mixed with the run seed
@@ -181,6 +183,7 @@ struct Scenario {
   std::vector<Site> sites;
   std::vector<Region> regions;
   std::vector<TerrainPatch> terrain;
+  std::optional<std::pair<Vec2, Vec2>> bounds;  ///< walkable rectangle (min, max), m; nullopt: unbounded
   std::vector<AgentSpec> agents;
   std::vector<Request> requests;
 

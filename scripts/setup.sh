@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# One-step set-up on a fresh Debian bookworm machine: installs the missing
+# packages (apt), configures and builds AVA, then either runs the default
+# scenario into out/ or, with --test, runs the whole test suite.
+#   scripts/setup.sh           build, then: ava run scenarios/road_crossing.yaml --out out/road_crossing
+#   scripts/setup.sh --test    build, then: ctest (every test)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+mode=run
+case "${1:-}" in
+  "") ;;
+  --test) mode=test ;;
+  *) echo "usage: scripts/setup.sh [--test]" >&2; exit 2 ;;
+esac
+
+# Debian packages the build and the tests need.
+packages=(build-essential cmake pkg-config libeigen3-dev libyaml-cpp-dev libgtest-dev libgmock-dev
+          libbenchmark-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+jobs=$(nproc 2>/dev/null || echo 2)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build build -j "$jobs"
+
+if [ "$mode" = test ]; then
+  # No display in tests: everything must run headless.
+  env -u DISPLAY ctest --test-dir build --output-on-failure -j "$jobs"
+else
+  ./build/app/ava run scenarios/road_crossing.yaml --out out/road_crossing
+  echo "setup: wrote out/road_crossing/{fixations.csv,frames.csv,run.json}"
+fi

@@ -1,0 +1,34 @@
+// The object-level conspicuity measure: the stand-in for the image-based
+// contrast pass whenever no snapshot renderer is plugged in (FieldOfView,
+// sim/field_of_view.hpp).
+#pragma once
+#include <span>
+
+#include "sim/scenario.hpp"
+#include "sim/state.hpp"
+
+namespace ava {
+
+/// Placeholder conspicuity: per visible figure, the colour distance (settings:
+/// conspicuity space) between its colour and the angular-area-weighted mean
+/// colour of everything within its neighbourhood (other figures and the sky or
+/// ground background), times a small size term so that a speck does not win.
+class ObjectContrastFieldOfView final : public FieldOfView {
+ public:
+  explicit ObjectContrastFieldOfView(const Scenario& sc);
+  int conspicuous(const Scenario& sc, const SimState& st, const ViewRequest& view,
+                  std::span<CandidatePoint> out) override;
+  const char* name() const override { return "object-contrast"; }
+
+ private:
+  struct Seen {
+    int figure;
+    Vec3 centre;
+    double dist;
+    double radius_deg;  ///< angular radius
+    Vec3 dir;
+  };
+  std::vector<Seen> seen_;  ///< scratch, capacity = figures
+};
+
+}  // namespace ava

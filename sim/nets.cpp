@@ -1,0 +1,734 @@
+#include "sim/nets.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "sim/geometry.hpp"
+#include "sim/headeye.hpp"
+#include "sim/motor.hpp"
+#include "sim/world.hpp"
+
+namespace ava {
+
+// --- lists ---------------------------------------------------------------------
+
+bool GazeList::post(const GazeEntry& e) {
+  if (contains(e) || items_.size() == items_.capacity()) return false;
+  items_.push_back(e);
+  return true;
+}
+
+GazeEntry GazeList::remove_head() {
+  GazeEntry e = items_.front();
+  items_.erase(items_.begin());
+  return e;
+}
+
+bool GazeList::contains(const GazeEntry& e) const {
+  return std::any_of(items_.begin(), items_.end(), [&](const GazeEntry& x) { return x.same_target(e); });
+}
+
+bool GazeList::contains_figure(int figure) const {
+  return std::any_of(items_.begin(), items_.end(),
+                     [&](const GazeEntry& x) { return x.kind == TargetKind::Figure && x.index == figure; });
+}
+
+void GazeList::remove_net(int net) {
+  items_.erase(std::remove_if(items_.begin(), items_.end(), [&](const GazeEntry& x) { return x.net == net; }),
+               items_.end());
+}
+
+// --- names -----------------------------------------------------------------------
+
+const char* to_string(Level l) {
+  switch (l) {
+    case Level::Intentional: return "intentional";
+    case Level::Exogenous: return "exogenous";
+    case Level::Spontaneous: return "spontaneous";
+  }
+  return "?";
+}
+
+const char* to_string(Source s) {
+  switch (s) {
+    case Source::MonitorNet: return "MonitorNet";
+    case Source::LocomotionNet: return "LocomotionNet";
+    case Source::LimitNet: return "LimitNet";
+    case Source::ReachNet: return "ReachNet";
+    case Source::SearchNet: return "SearchNet";
+    case Source::MotionSensor: return "MotionSensor";
+    case Source::SpontaneousNet: return "SpontaneousNet";
+  }
+  return "?";
+}
+
+const char* to_string(TargetKind k) {
+  switch (k) {
+    case TargetKind::Site: return "site";
+    case TargetKind::Figure: return "figure";
+    case TargetKind::Point: return "point";
+  }
+  return "?";
+}
+
+const char* to_string(NetPhase p) {
+  switch (p) {
+    case NetPhase::Idle: return "idle";
+    case NetPhase::Waiting: return "waiting";
+    case NetPhase::Active: return "active";
+    case NetPhase::Released: return "released";
+    case NetPhase::Done: return "done";
+  }
+  return "?";
+}
+
+const char* to_string(GazePhase p) {
+  switch (p) {
+    case GazePhase::Start: return "start";
+    case GazePhase::Fixating: return "fixating";
+    case GazePhase::Programming: return "programming";
+    case GazePhase::Saccade: return "saccade";
+  }
+  return "?";
+}
+
+const char* to_string(RequestPhase p) {
+  switch (p) {
+    case RequestPhase::Pending: return "pending";
+    case RequestPhase::EyeStarted: return "eye-started";
+    case RequestPhase::Running: return "running";
+    case RequestPhase::Done: return "done";
+  }
+  return "?";
+}
+
+// --- net lifecycle ---------------------------------------------------------------
+
+void transition(Net& net, NetPhase to) {
+  bool legal = false;
+  switch (net.phase) {
+    case NetPhase::Idle: legal = to == NetPhase::Waiting || to == NetPhase::Active; break;
+    case NetPhase::Waiting: legal = to == NetPhase::Active || to == NetPhase::Done; break;
+    case NetPhase::Active: legal = to == NetPhase::Released || to == NetPhase::Done; break;
+    case NetPhase::Released: legal = to == NetPhase::Done; break;
+    case NetPhase::Done: legal = false; break;
+  }
+  if (!legal) {
+    throw std::logic_error(std::string("illegal net transition ") + to_string(net.phase) + " -> " +
+                           to_string(to) + " in " + net.label);
+  }
+  net.phase = to;
+}
+
+namespace {
+
+bool is_task_phase(NetPhase p) { return p == NetPhase::Active || p == NetPhase::Released; }
+
+GazeEntry site_entry(int site, Source src, int net) {
+  GazeEntry e;
+  e.kind = TargetKind::Site;
+  e.index = site;
+  e.level = Level::Intentional;
+  e.source = src;
+  e.net = net;
+  return e;
+}
+
+GazeEntry figure_entry(int figure, Level level, Source src, int net) {
+  GazeEntry e;
+  e.kind = TargetKind::Figure;
+  e.index = figure;
+  e.level = level;
+  e.source = src;
+  e.net = net;
+  return e;
+}
+
+GazeEntry target_entry(const TargetRef& t, Source src, int net) {
+  GazeEntry e;
+  e.level = Level::Intentional;
+  e.source = src;
+  e.net = net;
+  switch (t.kind) {
+    case TargetRef::Kind::Site: e.kind = TargetKind::Site; e.index = t.index; break;
+    case TargetRef::Kind::Figure: e.kind = TargetKind::Figure; e.index = t.index; break;
+    case TargetRef::Kind::Point:
+    case TargetRef::Kind::None: e.kind = TargetKind::Point; e.point = t.point; break;
+  }
+  return e;
+}
+
+Source source_of(NetKind k) {
+  switch (k) {
+    case NetKind::Monitor: return Source::MonitorNet;
+    case NetKind::Locomotion: return Source::LocomotionNet;
+    case NetKind::Limit: return Source::LimitNet;
+    case NetKind::Reach: return Source::ReachNet;
+    case NetKind::Search: return Source::SearchNet;
+  }
+  return Source::MonitorNet;
+}
+
+const char* net_name(NetKind k) { return to_string(source_of(k)); }
+
+/// Sites a reach-type request looks at: its own sites, else the goal for a
+/// placing action, else the object.
+void reach_sites(const Request& r, std::vector<GazeEntry>& out, int net) {
+  for (int s : r.sites) out.push_back(site_entry(s, Source::ReachNet, net));
+  if (!out.empty()) return;
+  if (r.action == Action::PutDown && r.goal.kind != TargetRef::Kind::None) {
+    out.push_back(target_entry(r.goal, Source::ReachNet, net));
+  } else if (r.object >= 0) {
+    out.push_back(figure_entry(r.object, Level::Intentional, Source::ReachNet, net));
+  }
+}
+
+}  // namespace
+
+bool entry_outstanding(const AgentState& a, const GazeEntry& e) {
+  if (a.intention.contains(e) || a.plist.contains(e)) return true;
+  if (a.phase == GazePhase::Programming && a.pending.same_target(e)) return true;
+  // Being looked at (or flown to) counts: the memory refreshes when the fixation ends.
+  return a.has_current && a.current.same_target(e);
+}
+
+void build_nets(const Scenario& sc, SimState& st) {
+  const int nreq = static_cast<int>(sc.requests.size());
+  st.requests.assign(nreq, RequestPhase::Pending);
+  st.request_net.assign(nreq, 0);
+  st.request_net_count.assign(nreq, 0);
+  st.request_started_s.assign(nreq, 0.0);
+  st.expectation.assign(nreq, 0);
+  st.agent_requests.clear();
+  std::vector<GazeEntry> tmp;
+  for (std::size_t ai = 0; ai < sc.agents.size(); ++ai) {
+    AgentState& a = st.agents[ai];
+    a.first_request = static_cast<int>(st.agent_requests.size());
+    a.first_net = static_cast<int>(st.nets.size());
+    std::size_t intention_cap = 16;
+    for (const Request& r : sc.requests) {
+      if (r.agent != static_cast<int>(ai)) continue;
+      st.agent_requests.push_back(r.id);
+      st.request_net[r.id] = static_cast<int>(st.nets.size());
+      auto add = [&](NetKind k, int figure, const std::string& what) -> Net& {
+        Net n;
+        n.kind = k;
+        n.request = r.id;
+        n.agent = static_cast<int>(ai);
+        n.figure = figure;
+        n.label = std::string(net_name(k)) + "(" + what + ")";
+        n.first_site = static_cast<int>(st.net_sites.size());
+        st.nets.push_back(n);
+        return st.nets.back();
+      };
+      const int net_index = static_cast<int>(st.nets.size());
+      switch (r.action) {
+        case Action::Walk: {
+          std::string goal = r.goal.kind == TargetRef::Kind::Figure ? sc.figures[r.goal.index].name
+                             : r.goal.kind == TargetRef::Kind::Site ? sc.sites[r.goal.index].name
+                                                                     : "point";
+          add(NetKind::Locomotion, -1, goal);
+          intention_cap += 2;
+          for (int f : r.avoid) {
+            add(NetKind::Limit, f, sc.figures[f].name);
+            ++intention_cap;
+          }
+          break;
+        }
+        case Action::Monitor:
+        case Action::LimitMonitor: {
+          Net& n = add(NetKind::Monitor, r.object, r.object >= 0 ? sc.figures[r.object].name
+                                                                   : sc.sites[r.sites.front()].name);
+          if (r.sites.empty()) {
+            st.net_sites.push_back({figure_entry(r.object, Level::Intentional, Source::MonitorNet, net_index), 0.0});
+          } else {
+            for (int s : r.sites) st.net_sites.push_back({site_entry(s, Source::MonitorNet, net_index), 0.0});
+          }
+          n.site_count = static_cast<int>(st.net_sites.size()) - n.first_site;
+          intention_cap += n.site_count;
+          break;
+        }
+        case Action::Search:
+          add(NetKind::Search, r.object, sc.figures[r.object].name);
+          intention_cap += 2;
+          break;
+        case Action::Reach:
+        case Action::Grasp:
+        case Action::Lift:
+        case Action::PutDown:
+        case Action::Pull:
+        case Action::Push: {
+          Net& n = add(NetKind::Reach, r.object, r.object >= 0 ? sc.figures[r.object].name : "goal");
+          tmp.clear();
+          reach_sites(r, tmp, net_index);
+          for (const GazeEntry& e : tmp) st.net_sites.push_back({e, 0.0});
+          n.site_count = static_cast<int>(tmp.size());
+          intention_cap += n.site_count;
+          break;
+        }
+      }
+      st.request_net_count[r.id] = static_cast<int>(st.nets.size()) - st.request_net[r.id];
+    }
+    a.request_count = static_cast<int>(st.agent_requests.size()) - a.first_request;
+    a.net_count = static_cast<int>(st.nets.size()) - a.first_net;
+    a.intention.reserve(intention_cap);
+    a.plist.reserve(sc.figures.size() + 1);
+    a.group_start = a.group_end = 0;
+    a.queue_done = a.request_count == 0;
+  }
+}
+
+// --- task queue manager -------------------------------------------------------------
+
+namespace {
+
+bool blocks_queue(Action a) { return has_motor(a) || a == Action::Search; }
+
+void start_eye(const Scenario& sc, SimState& st, int request) {
+  if (st.requests[request] != RequestPhase::Pending) return;
+  st.requests[request] = RequestPhase::EyeStarted;
+  st.request_started_s[request] = st.time_s;
+  const Request& r = sc.requests[request];
+  const WorldContext ctx(sc, st);
+  for (int i = 0; i < st.request_net_count[request]; ++i) {
+    Net& n = st.nets[st.request_net[request] + i];
+    const bool wait = r.duration && !r.duration->eval_bool(ctx);
+    transition(n, wait ? NetPhase::Waiting : NetPhase::Active);
+    n.started_s = st.time_s;
+    const double dt = sc.dt();
+    switch (n.kind) {
+      case NetKind::Monitor: {
+        // Memory "as if" last seen so that the first post comes after first_post frames.
+        const double seen = st.time_s - (r.threshold_frames - r.first_post_frames) * dt;
+        for (int k = 0; k < n.site_count; ++k) st.net_sites[n.first_site + k].seen_s = seen;
+        break;
+      }
+      case NetKind::Locomotion:
+        n.goal_seen_s = st.time_s - (r.goal_threshold_frames - r.first_post_frames) * dt;
+        n.ground_seen_s = st.time_s;  // the agent knows the ground it stands on
+        break;
+      case NetKind::Limit:
+      case NetKind::Reach:
+      case NetKind::Search:
+        break;
+    }
+  }
+}
+
+void finish_request(SimState& st, int request) {
+  st.requests[request] = RequestPhase::Done;
+  st.expectation[request] = 1;
+  for (int i = 0; i < st.request_net_count[request]; ++i) {
+    Net& n = st.nets[st.request_net[request] + i];
+    if (n.phase != NetPhase::Done) {
+      if (n.phase == NetPhase::Idle) transition(n, NetPhase::Active);
+      transition(n, NetPhase::Done);
+    }
+    st.agents[n.agent].intention.remove_net(st.request_net[request] + i);
+  }
+}
+
+/// Has every queue-blocking request of the group finished (or set its expectation flag)?
+bool group_state(const Scenario& sc, const SimState& st, const AgentState& a, int begin, int end,
+                 bool expectation_only) {
+  for (int k = begin; k < end; ++k) {
+    const int r = st.agent_requests[a.first_request + k];
+    if (!blocks_queue(sc.requests[r].action)) continue;
+    if (expectation_only ? !st.expectation[r] : st.requests[r] != RequestPhase::Done) return false;
+  }
+  return true;
+}
+
+int group_end_of(const Scenario& sc, const SimState& st, const AgentState& a, int begin) {
+  int end = begin + 1;
+  while (end < a.request_count && sc.requests[st.agent_requests[a.first_request + end]].parallel) ++end;
+  return end;
+}
+
+}  // namespace
+
+void task_queue_manager(const Scenario& sc, SimState& st, int agent) {
+  AgentState& a = st.agents[agent];
+  if (a.request_count == 0) {
+    a.queue_done = true;
+    return;
+  }
+  if (a.group_end == 0) {  // first frame: the first group starts
+    a.group_start = 0;
+    a.group_end = group_end_of(sc, st, a, 0);
+  }
+  // Motor activities of the running group start once the motor side is free.
+  for (int k = a.group_start; k < a.group_end; ++k) {
+    const int r = st.agent_requests[a.first_request + k];
+    start_eye(sc, st, r);
+    if (st.requests[r] == RequestPhase::EyeStarted) {
+      if (has_motor(sc.requests[r].action)) {
+        if (a.motor == MotorPhase::Idle || a.motor == MotorPhase::Done) {
+          start_motor(sc, st, agent, r);
+          st.requests[r] = RequestPhase::Running;
+        }
+      } else {
+        st.requests[r] = RequestPhase::Running;
+      }
+    }
+  }
+  // Completion of the running requests.
+  for (int k = a.group_start; k < a.group_end; ++k) {
+    const int r = st.agent_requests[a.first_request + k];
+    if (st.requests[r] != RequestPhase::Running) continue;
+    const Request& req = sc.requests[r];
+    bool done = false;
+    if (has_motor(req.action)) {
+      done = a.motor_request == r && a.motor == MotorPhase::Done;
+      const double p0 = sc.settings.model.expectation_progress * (1.0 - sc.agents[agent].confidence);
+      if (a.motor_request == r && a.motor_progress >= p0) st.expectation[r] = 1;
+    } else if (req.action == Action::Search) {
+      done = st.nets[st.request_net[r]].acquired;
+      st.expectation[r] = done;
+    } else {  // monitors: done when their duration condition has ended
+      done = st.nets[st.request_net[r]].phase == NetPhase::Done;
+      st.expectation[r] = 1;
+    }
+    if (done) {
+      finish_request(st, r);
+      if (a.motor_request == r) a.motor = MotorPhase::Idle;
+    }
+  }
+  if (a.group_end >= a.request_count) {
+    bool all = true;
+    for (int k = 0; k < a.request_count; ++k) {
+      const int r = st.agent_requests[a.first_request + k];
+      if (st.requests[r] != RequestPhase::Done && blocks_queue(sc.requests[r].action)) all = false;
+    }
+    bool nets_done = true;
+    for (int k = 0; k < a.request_count; ++k) {
+      const int r = st.agent_requests[a.first_request + k];
+      if (st.requests[r] != RequestPhase::Done && sc.requests[r].duration) nets_done = false;
+    }
+    a.queue_done = all && nets_done && [&] {
+      for (int k = 0; k < a.request_count; ++k) {
+        const int r = st.agent_requests[a.first_request + k];
+        if (st.requests[r] != RequestPhase::Done && !sc.requests[r].duration &&
+            !blocks_queue(sc.requests[r].action))
+          return false;  // an endless monitor keeps the queue open
+      }
+      return true;
+    }();
+    return;
+  }
+  // The next group: its eye behaviour may start early on the expectation flag
+  // (seed 4.2.6); its motor activity waits for the running group to complete.
+  const int next_end = group_end_of(sc, st, a, a.group_end);
+  if (group_state(sc, st, a, a.group_start, a.group_end, /*expectation_only=*/false)) {
+    a.group_start = a.group_end;
+    a.group_end = next_end;
+  } else if (group_state(sc, st, a, a.group_start, a.group_end, /*expectation_only=*/true)) {
+    for (int k = a.group_end; k < next_end; ++k) start_eye(sc, st, st.agent_requests[a.first_request + k]);
+  }
+}
+
+// --- nets -----------------------------------------------------------------------------
+
+bool attention_engaged(const SimState& st, int agent) {
+  const AgentState& a = st.agents[agent];
+  for (int i = 0; i < a.net_count; ++i) {
+    if (is_task_phase(st.nets[a.first_net + i].phase)) return true;
+  }
+  return false;
+}
+
+int active_net_count(const SimState& st, int agent) {
+  const AgentState& a = st.agents[agent];
+  int n = 0;
+  for (int i = 0; i < a.net_count; ++i) n += is_task_phase(st.nets[a.first_net + i].phase);
+  return n;
+}
+
+bool divided_attention(const SimState& st, int agent) {
+  const AgentState& a = st.agents[agent];
+  int tasks = 0;
+  for (int i = 0; i < a.net_count; ++i) {
+    const Net& n = st.nets[a.first_net + i];
+    if (!is_task_phase(n.phase)) continue;
+    if (n.kind == NetKind::Search) return true;
+    if (n.kind != NetKind::Limit) ++tasks;
+  }
+  return tasks > 1;
+}
+
+namespace {
+
+double ground_threshold_frames(const Scenario& sc, const SimState& st, int agent, const Request& r) {
+  const Vec3& f = st.agents[agent].body.feet;
+  for (const TerrainPatch& t : sc.terrain) {
+    if (inside_polygon(sc.regions[t.region].polygon, Vec2(f.x(), f.y())))
+      return std::min(t.ground_threshold_frames, r.ground_threshold_frames);
+  }
+  return r.ground_threshold_frames;
+}
+
+void update_monitor(const Scenario& sc, SimState& st, Net& n, const Request& r, const WorldContext& ctx) {
+  AgentState& a = st.agents[n.agent];
+  const bool limit = r.limit && r.limit->eval_bool(ctx);
+  n.limit_active = limit;
+  if (r.action == Action::LimitMonitor && !limit) return;  // attended only at the limit
+  const double thr = (limit ? r.limit_threshold_frames : r.threshold_frames) * sc.dt();
+  for (int k = 0; k < n.site_count; ++k) {
+    NetSite& s = st.net_sites[n.first_site + k];
+    if (st.time_s - s.seen_s + 1e-9 >= thr && !entry_outstanding(a, s.entry)) a.intention.post(s.entry);
+  }
+}
+
+void update_locomotion(const Scenario& sc, SimState& st, Net& n, int net_index, const Request& r) {
+  AgentState& a = st.agents[n.agent];
+  const double dt = sc.dt();
+  const GazeEntry goal = target_entry(r.goal, Source::LocomotionNet, net_index);
+  if (st.time_s - n.goal_seen_s + 1e-9 >= r.goal_threshold_frames * dt && !entry_outstanding(a, goal))
+    a.intention.post(goal);
+  const double ground_thr = ground_threshold_frames(sc, st, n.agent, r) * dt;
+  if (st.time_s - n.ground_seen_s + 1e-9 >= ground_thr) {
+    // The ground ahead of the feet: a point that travels with the walker.
+    GazeEntry g;
+    g.kind = TargetKind::Point;
+    g.point = ground_ahead(sc, a);
+    g.index = -1;
+    g.level = Level::Intentional;
+    g.source = Source::LocomotionNet;
+    g.net = net_index;
+    if (!entry_outstanding(a, g)) a.intention.post(g);
+  }
+}
+
+void update_limit(const Scenario& sc, SimState& st, Net& n, int net_index) {
+  AgentState& a = st.agents[n.agent];
+  const PlacedShape s = placed_now(sc, st, n.figure);
+  // Distance from the agent's footprint edge to the figure's footprint edge.
+  const Vec3 c = centre_of_mass(s);
+  const double d = std::hypot(c.x() - a.body.feet.x(), c.y() - a.body.feet.y()) -
+                   sc.settings.model.body_radius_m -
+                   (s.shape == Shape::Sphere || s.shape == Shape::Cylinder
+                        ? s.size.x()
+                        : 0.5 * std::hypot(s.size.x(), s.size.y()));
+  n.limit_active = d < sc.settings.model.avoid_distance_m;
+  if (!n.limit_active) return;
+  const GazeEntry e = figure_entry(n.figure, Level::Intentional, Source::LimitNet, net_index);
+  if (st.time_s - n.last_post_s + 1e-9 >= sc.settings.model.avoid_repost_frames * sc.dt() &&
+      !entry_outstanding(a, e)) {
+    if (a.intention.post(e)) n.last_post_s = st.time_s;
+  }
+}
+
+void update_reach(const Scenario& sc, SimState& st, Net& n, int net_index) {
+  AgentState& a = st.agents[n.agent];
+  if (st.expectation[n.request]) {  // the hand is close: release the sites (seed 4.2.2)
+    transition(n, NetPhase::Released);
+    a.intention.remove_net(net_index);
+    return;
+  }
+  if (st.time_s - n.last_post_s + 1e-9 < sc.settings.model.reach_repost_frames * sc.dt()) return;
+  bool any = false;
+  for (int k = 0; k < n.site_count; ++k) {
+    const GazeEntry& e = st.net_sites[n.first_site + k].entry;
+    if (!entry_outstanding(a, e)) any |= a.intention.post(e);
+  }
+  if (any || n.last_post_s < -1e29) n.last_post_s = st.time_s;
+}
+
+/// Visual search (seed 4.2.4): a series of progressively more accurate
+/// saccades toward the target, one position at a time, in order.
+void update_search(const Scenario& sc, SimState& st, Net& n, int net_index) {
+  AgentState& a = st.agents[n.agent];
+  if (n.acquired) return;
+  for (std::size_t i = 0; i < a.intention.size(); ++i)
+    if (a.intention[i].net == net_index) return;  // one position at a time
+  if ((a.phase == GazePhase::Programming && a.pending.net == net_index) ||
+      (a.phase == GazePhase::Saccade && a.current.net == net_index))
+    return;
+  const ModelParameters& p = sc.settings.model;
+  const AgentSpec& spec = sc.agents[n.agent];
+  const Vec3 eye = cyclopean_eye(a.body, a.he);
+  const Vec3 gaze = cyclopean_gaze(a.body, a.he);
+  const Vec3 target = figure_centre(sc, st, n.figure);
+  const Vec3 to = target - eye;
+  const double dist = to.norm();
+  const double err = angle_between_deg(gaze, to);
+  const PanTilt g = pan_tilt_of(gaze), t = pan_tilt_of(to);
+  const bool in_field = std::abs(wrap_deg(t.pan_deg - g.pan_deg)) <= spec.fov.peripheral_h_deg / 2 &&
+                        std::abs(t.tilt_deg - g.tilt_deg) <= spec.fov.peripheral_v_deg / 2;
+  bool visible = false;
+  if (in_field) {
+    const int hit = first_hit(sc, st, eye, to / dist, dist, spec.figure);
+    visible = hit == -1 || hit == n.figure;
+  }
+  GazeEntry e;
+  e.level = Level::Intentional;
+  e.source = Source::SearchNet;
+  e.net = net_index;
+  if (visible && (err <= spec.fov.foveal_deg / 2 || n.search_step >= 8)) {
+    e.kind = TargetKind::Figure;
+    e.index = n.figure;
+  } else {
+    PanTilt aim;
+    if (visible) {
+      // Leave search_error_ratio of the error, plus landing noise.
+      const double k = 1.0 - p.search_error_ratio;
+      aim.pan_deg = g.pan_deg + k * wrap_deg(t.pan_deg - g.pan_deg) + p.search_noise_deg * a.rng.normal();
+      aim.tilt_deg = g.tilt_deg + k * (t.tilt_deg - g.tilt_deg) + p.search_noise_deg * a.rng.normal();
+    } else {
+      // Target out of view: scan left and right of the body heading, widening.
+      const int s = n.search_step;
+      const double reach = spec.limits.head_pan_deg + spec.limits.eye_pan_deg;
+      const int steps = std::max(1, static_cast<int>(reach / p.search_scan_step_deg));
+      const int ring = 1 + (s / 2) % steps;
+      const double side = (s % 2 == 0) ? 1.0 : -1.0;
+      aim.pan_deg = a.body.heading_deg + side * ring * p.search_scan_step_deg;
+      aim.tilt_deg = 0.0;
+    }
+    aim.tilt_deg = std::clamp(aim.tilt_deg, -80.0, 80.0);
+    const double range = visible ? dist : 10.0;
+    e.kind = TargetKind::Point;
+    e.point = eye + range * direction_from(aim);
+    double th = 0.0;
+    const Vec3 dir = direction_from(aim);
+    e.index = first_hit(sc, st, eye, dir, range * 1.5, spec.figure, &th);
+  }
+  ++n.search_step;
+  a.intention.post(e);
+}
+
+}  // namespace
+
+void update_nets(const Scenario& sc, SimState& st, int agent) {
+  AgentState& a = st.agents[agent];
+  const WorldContext ctx(sc, st);
+  for (int i = 0; i < a.net_count; ++i) {
+    const int ni = a.first_net + i;
+    Net& n = st.nets[ni];
+    const Request& r = sc.requests[n.request];
+    // Duration condition: the net runs while it holds, and ends when it stops holding.
+    if (r.duration && (n.phase == NetPhase::Waiting || n.phase == NetPhase::Active)) {
+      const bool holds = r.duration->eval_bool(ctx);
+      if (n.phase == NetPhase::Waiting && holds) {
+        transition(n, NetPhase::Active);
+        n.started_s = st.time_s;
+      } else if (n.phase == NetPhase::Active && !holds) {
+        transition(n, NetPhase::Done);
+        a.intention.remove_net(ni);
+        continue;
+      }
+    }
+    switch (n.phase) {
+      case NetPhase::Idle:
+      case NetPhase::Waiting:
+      case NetPhase::Done:
+        continue;
+      case NetPhase::Active:
+      case NetPhase::Released:
+        break;
+    }
+    switch (n.kind) {
+      case NetKind::Monitor: update_monitor(sc, st, n, r, ctx); break;
+      case NetKind::Locomotion:
+        if (n.phase == NetPhase::Active) update_locomotion(sc, st, n, ni, r);
+        break;
+      case NetKind::Limit: update_limit(sc, st, n, ni); break;
+      case NetKind::Reach:
+        if (n.phase == NetPhase::Active) update_reach(sc, st, n, ni);
+        break;
+      case NetKind::Search: update_search(sc, st, n, ni); break;
+    }
+  }
+}
+
+void nets_on_fixation_end(const Scenario& sc, SimState& st, int agent, const Vec3& eye, const Vec3& point,
+                          double t_s) {
+  AgentState& a = st.agents[agent];
+  const double fovea = sc.settings.model.foveal_refresh_deg;
+  const Vec3 look = point - eye;
+  auto in_fovea = [&](const Vec3& p) { return angle_between_deg(p - eye, look) <= fovea; };
+  for (int i = 0; i < a.net_count; ++i) {
+    Net& n = st.nets[a.first_net + i];
+    if (!is_task_phase(n.phase)) continue;
+    switch (n.kind) {
+      case NetKind::Monitor:
+        for (int k = 0; k < n.site_count; ++k) {
+          NetSite& s = st.net_sites[n.first_site + k];
+          if (in_fovea(entry_point(sc, st, s.entry))) s.seen_s = t_s;
+        }
+        break;
+      case NetKind::Locomotion: {
+        const Request& r = sc.requests[n.request];
+        if (in_fovea(entry_point(sc, st, target_entry(r.goal, Source::LocomotionNet, -1)))) n.goal_seen_s = t_s;
+        // The ground near the path ahead: a low point within a few metres.
+        const Vec3 d = point - a.body.feet;
+        if (point.z() < 0.1 && std::hypot(d.x(), d.y()) < 4.0) n.ground_seen_s = t_s;
+        break;
+      }
+      case NetKind::Limit:
+      case NetKind::Reach:
+      case NetKind::Search:
+        break;
+    }
+  }
+}
+
+void nets_on_fixation_start(const Scenario& sc, SimState& st, int agent, const GazeEntry& entry) {
+  AgentState& a = st.agents[agent];
+  const int fig = entry_figure(sc, entry);
+  if (fig >= 0) a.seen[fig] = 1;
+  for (int i = 0; i < a.net_count; ++i) {
+    Net& n = st.nets[a.first_net + i];
+    if (n.kind == NetKind::Search && is_task_phase(n.phase) && fig == n.figure && entry.kind == TargetKind::Figure) {
+      n.acquired = true;
+    }
+  }
+}
+
+// --- motion sensor -------------------------------------------------------------------
+
+void motion_sensor(const Scenario& sc, SimState& st, int agent) {
+  AgentState& a = st.agents[agent];
+  const AgentSpec& spec = sc.agents[agent];
+  const ModelParameters& p = sc.settings.model;
+  const Vec3 eye = cyclopean_eye(a.body, a.he);
+  const Vec3 gaze = cyclopean_gaze(a.body, a.he);
+  const PanTilt g = pan_tilt_of(gaze);
+  const Vec3 eye_vel = st.figures[spec.figure].velocity;
+  const double min_speed_rad_s = p.motion_min_speed_arcmin_s / 60.0 * kRadPerDeg;
+  const auto min_frames = static_cast<std::uint16_t>(std::floor(p.motion_min_visible_s / sc.dt() + 1e-9) + 1);
+  for (int f : st.moving) {
+    if (f == spec.figure || st.figures[f].held_by == agent) continue;
+    const Vec3 rel = figure_centre(sc, st, f) - eye;
+    const double d2 = rel.squaredNorm();
+    if (d2 < 1e-12) continue;
+    const PanTilt t = pan_tilt_of(rel);
+    const bool in_field = std::abs(wrap_deg(t.pan_deg - g.pan_deg)) <= spec.fov.peripheral_h_deg / 2 &&
+                          std::abs(t.tilt_deg - g.tilt_deg) <= spec.fov.peripheral_v_deg / 2;
+    // Angular speed of the figure seen from the moving eye: |v x r| / |r|^2.
+    const double w = (st.figures[f].velocity - eye_vel).cross(rel).norm() / d2;
+    if (!in_field || w <= min_speed_rad_s) continue;
+    if (a.last_in_view[f] != st.frame - 1) {  // a new episode of motion in view
+      a.visible_frames[f] = 0;
+      a.noticed[f] = 0;
+    }
+    a.last_in_view[f] = st.frame;
+    const bool foveal = angle_between_deg(gaze, rel) <= spec.fov.foveal_deg / 2;
+    if (!foveal && a.visible_frames[f] < 60000) ++a.visible_frames[f];
+    if (a.noticed[f] || foveal || a.visible_frames[f] < min_frames) continue;
+    const GazeEntry e = figure_entry(f, Level::Exogenous, Source::MotionSensor, -1);
+    if (a.plist.contains(e) || (a.has_current && a.current.same_target(e)) ||
+        (a.phase == GazePhase::Programming && a.pending.same_target(e))) {
+      a.noticed[f] = 1;
+      continue;
+    }
+    // Occlusion is checked once, when the figure would be posted.
+    const double dist = std::sqrt(d2);
+    const int hit = first_hit(sc, st, eye, rel / dist, dist, spec.figure);
+    if (hit != -1 && hit != f) continue;
+    a.plist.post(e);
+    a.noticed[f] = 1;
+  }
+}
+
+}  // namespace ava

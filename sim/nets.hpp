@@ -1,0 +1,46 @@
+// The eye-behaviour nets of seed Table 4.1 and the task queue manager (seed
+// 4.2.7, Fig. 4.6): each a finite state machine, all run every frame.
+#pragma once
+#include "sim/scenario.hpp"
+#include "sim/state.hpp"
+
+namespace ava {
+
+/// Builds every net of every request (Idle) and reserves the lists: called once
+/// by make_state so that the step never allocates.
+void build_nets(const Scenario& sc, SimState& st);
+
+/// The only way a net changes phase; throws std::logic_error on an illegal move.
+void transition(Net& net, NetPhase to);
+
+/// Task queue manager for one agent: starts requests (their nets and motor
+/// activities) in order, early when the running ones set their expectation flag
+/// (seed 4.2.6), and marks requests done.
+void task_queue_manager(const Scenario& sc, SimState& st, int agent);
+
+/// Runs the agent's active nets: they post to IntentionList (stage "nets post").
+void update_nets(const Scenario& sc, SimState& st, int agent);
+
+/// Motion sensor: moving figures in the periphery, visible long enough and fast
+/// enough, go onto PList (seed 4.2.3; stage "perceive").
+void motion_sensor(const Scenario& sc, SimState& st, int agent);
+
+/// A fixation of `point` ended at time t: nets refresh the memory of the sites
+/// that fell in the fovea (memory-uncertainty model, seed 3.1 after Moray 1993).
+void nets_on_fixation_end(const Scenario& sc, SimState& st, int agent, const Vec3& eye,
+                          const Vec3& point, double t_s);
+
+/// A fixation landed on `entry`: search acquisition (seed 4.2.4).
+void nets_on_fixation_start(const Scenario& sc, SimState& st, int agent, const GazeEntry& entry);
+
+/// Is any task net of the agent running (attention engaged, seed ch. 3)?
+bool attention_engaged(const SimState& st, int agent);
+/// Number of the agent's nets that are Active or Released.
+int active_net_count(const SimState& st, int agent);
+/// Divided attention: a visual search or more than one task net active (seed 4.2).
+bool divided_attention(const SimState& st, int agent);
+
+/// Is this entry waiting on a list, about to be looked at, or being looked at?
+bool entry_outstanding(const AgentState& a, const GazeEntry& e);
+
+}  // namespace ava

@@ -1,0 +1,62 @@
+// The run's logs: fixations.csv, frames.csv and run.json, written to temporary
+// names in the output folder and renamed into place only when the run is
+// complete, so an interrupted run leaves the old files or none.
+#pragma once
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "sim/scenario.hpp"
+#include "sim/state.hpp"
+#include "sim/step.hpp"
+
+namespace ava {
+
+inline constexpr const char* kFixationsHeader =
+    "agent,start_frame,end_frame,start_s,end_s,duration_ms,target,target_kind,level,source,x,y,z,"
+    "head_pan_deg,head_tilt_deg,eye_pan_deg,eye_tilt_deg";
+inline constexpr const char* kFramesHeader =
+    "frame,time_s,agent,x,y,z,target,level,intention_list,plist,spontaneous,head_pan_deg,head_tilt_deg,"
+    "eye_pan_deg,eye_tilt_deg";
+
+/// The name an entry is shown by: the site ("traffic_light.yellow"), the
+/// figure ("car"), or for a point: "ground" for the locomotion ground glance,
+/// "search(truck)" for a search position, else the figure it lies on.
+std::string entry_name(const Scenario& sc, const GazeEntry& e);
+
+/// Name of the figure a fixation landed on, "ground" for a point on the
+/// ground with no figure, "none" for a point in empty space.
+std::string landed_name(const Scenario& sc, int figure, const Vec3& point);
+
+class RunWriter {
+ public:
+  /// Opens temporary files in `dir` (which must exist). Throws std::runtime_error.
+  RunWriter(const Scenario& sc, const std::string& dir);
+  ~RunWriter();  ///< removes the temporary files unless commit() succeeded
+  RunWriter(const RunWriter&) = delete;
+  RunWriter& operator=(const RunWriter&) = delete;
+
+  void on_frame(const FrameLog& log);
+  /// Writes run.json and renames everything into place.
+  void commit(const SimState& st, const std::string& fov_name);
+
+ private:
+  void fixation_rows();
+  const Scenario& sc_;
+  std::string dir_;
+  std::FILE* fix_ = nullptr;
+  std::FILE* frames_ = nullptr;
+  std::vector<std::string> tmp_;   ///< temporary paths, in final order
+  std::vector<std::string> final_;
+  std::string line_;               ///< reused row buffer
+  std::vector<FixationRecord> fixations_;  ///< written at commit, by agent then start frame
+  bool committed_ = false;
+};
+
+/// The JSON text of run.json (deterministic: no times, no host names).
+std::string run_json(const Scenario& sc, const SimState& st, const std::string& fov_name);
+
+/// Quote a CSV field when it needs it (RFC 4180).
+std::string csv_field(const std::string& s);
+
+}  // namespace ava

@@ -1,0 +1,229 @@
+// Mutable simulation state (MuJoCo's mjData). Allocated once by make_state();
+// step() never allocates: every vector here is sized or reserved up front.
+// Hot per-frame data refers to figures, sites and requests by index; names stay
+// in the Scenario.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/field_of_view.hpp"
+#include "sim/headeye.hpp"
+#include "sim/math.hpp"
+#include "sim/rng.hpp"
+#include "sim/scenario.hpp"
+
+namespace ava {
+
+
+/// The three levels of GazeNet (seed Fig. 4.2).
+enum class Level : std::uint8_t { Intentional, Exogenous, Spontaneous };
+
+/// The nets of seed Table 4.1 that post gaze targets.
+enum class Source : std::uint8_t {
+  MonitorNet,      ///< monitor / limit monitor requests (seed 4.2.1)
+  LocomotionNet,   ///< the monitoring net a walk spawns: goal and ground (seed 4.2.1, 4.2.7)
+  LimitNet,        ///< avoid figures within the limit distance (seed 4.2.7)
+  ReachNet,        ///< reach eye behaviour: grasp sites (seed 4.2.2)
+  SearchNet,       ///< visual search saccades (seed 4.2.4)
+  MotionSensor,    ///< moving objects in the periphery, PList (seed 4.2.3)
+  SpontaneousNet,  ///< conspicuous locations in the field of view (seed 4.2.5)
+};
+
+const char* to_string(Level l);
+const char* to_string(Source s);
+
+enum class TargetKind : std::uint8_t { Site, Figure, Point };
+const char* to_string(TargetKind k);
+
+/// One entry of IntentionList or PList, or the current gaze target.
+struct GazeEntry {
+  TargetKind kind = TargetKind::Point;
+  int index = -1;            ///< site or figure index; for Point, the figure the point lies on (-1: none)
+  Vec3 point = Vec3::Zero(); ///< Point only: world position, m
+  Level level = Level::Spontaneous;
+  Source source = Source::SpontaneousNet;
+  int net = -1;              ///< posting net (SimState::nets), -1 for the motion sensor / spontaneous
+  /// The locomotion ground glance is a point that travels with the walker.
+  bool travels_with_agent() const { return kind == TargetKind::Point && source == Source::LocomotionNet; }
+  bool same_target(const GazeEntry& o) const {
+    if (kind != o.kind) return false;
+    if (kind != TargetKind::Point) return index == o.index;
+    return net == o.net && (travels_with_agent() || point == o.point);
+  }
+};
+
+/// A first-in first-out list with a capacity fixed at start (no allocation).
+class GazeList {
+ public:
+  void reserve(std::size_t n) { items_.reserve(n); }
+  bool empty() const { return items_.empty(); }
+  std::size_t size() const { return items_.size(); }
+  const GazeEntry& operator[](std::size_t i) const { return items_[i]; }
+  const GazeEntry& head() const { return items_.front(); }
+  /// Appends unless the same target is already listed; false when full or present.
+  bool post(const GazeEntry& e);
+  GazeEntry remove_head();
+  bool contains_figure(int figure) const;
+  bool contains(const GazeEntry& e) const;
+  /// Removes every entry posted by `net`.
+  void remove_net(int net);
+  void clear() { items_.clear(); }
+  std::size_t capacity() const { return items_.capacity(); }
+
+ private:
+  std::vector<GazeEntry> items_;
+};
+
+/// Per-net lifecycle; the task queue manager owns the transitions
+/// (nets.cpp: transition()), an illegal one is a logic error.
+enum class NetPhase : std::uint8_t {
+  Idle,     ///< its request has not started
+  Waiting,  ///< started, duration condition not yet true
+  Active,   ///< posting
+  Released, ///< reach: the hand is close, sites released; walk: goal in sight
+  Done,
+};
+const char* to_string(NetPhase p);
+
+enum class NetKind : std::uint8_t { Monitor, Locomotion, Limit, Reach, Search };
+
+/// An eye-behaviour net, one per request (plus one LimitNet per avoid figure).
+/// Plain data; the behaviour is in nets.cpp's switch over `kind`.
+struct Net {
+  NetKind kind = NetKind::Monitor;
+  NetPhase phase = NetPhase::Idle;
+  int request = -1;
+  int agent = -1;
+  int figure = -1;             ///< LimitNet: the avoid figure; SearchNet: the target
+  int first_site = 0;          ///< into SimState::net_sites
+  int site_count = 0;
+  double started_s = 0.0;      ///< when the net became Active
+  double last_post_s = -1e30;  ///< LimitNet/ReachNet periodic posts
+  // Locomotion: memory of goal and ground.
+  double goal_seen_s = 0.0;
+  double ground_seen_s = 0.0;
+  // Search: progress.
+  int search_step = 0;
+  bool acquired = false;
+  Vec3 search_point = Vec3::Zero();
+  bool limit_active = false;   ///< last evaluated limit condition (for the load log)
+  std::string label;           ///< for logs: "MonitorNet(traffic_light)"; not read in the step
+};
+
+/// A monitored site of a MonitorNet and when it was last seen.
+struct NetSite {
+  GazeEntry entry;     ///< what is posted
+  double seen_s = 0.0; ///< s; last time it fell in the fovea at the end of a fixation
+};
+
+enum class GazePhase : std::uint8_t {
+  Start,        ///< no target yet (first frames)
+  Fixating,     ///< on a target (still or pursued)
+  Programming,  ///< saccade latency running; the eyes are still on the old target
+  Saccade,      ///< eyes in flight
+};
+const char* to_string(GazePhase p);
+
+enum class MotorPhase : std::uint8_t { Idle, Walking, Hand, Done };
+
+/// Per-request runtime status (task queue manager).
+enum class RequestPhase : std::uint8_t { Pending, EyeStarted, Running, Done };
+const char* to_string(RequestPhase p);
+
+
+/// One agent's hot state.
+struct AgentState {
+  BodyPose body;
+  HeadEyeState he;
+  // --- GazeNet ---
+  GazePhase phase = GazePhase::Start;
+  double phase_t = 0.0;        ///< s spent in the phase
+  double latency_s = 0.0;      ///< Programming: the latency drawn
+  double inflation_s = 0.0;    ///< response-time inflation applied to the last latency
+  GazeEntry current;           ///< Fixating/Programming: the target now; Saccade: the destination
+  GazeEntry pending;           ///< Programming: the next target
+  bool has_current = false;
+  bool current_from_list = false;  ///< current came off IntentionList or PList (shown there while attended)
+  bool pending_from_list = false;
+  ShiftPlan plan;
+  double shift_t = 0.0;        ///< s since the last gaze shift began
+  bool head_following = false; ///< the head is still completing the last shift after the eyes landed
+  std::int64_t fixation_start_frame = 0;
+  double fixation_start_s = 0.0;
+  GazeEntry fixation_entry;    ///< the fixation in progress
+  int fixation_landed = -1;    ///< figure the fixation point lies on
+  Vec3 fixation_point = Vec3::Zero();
+  HeadEyeState fixation_he;    ///< joint angles when it began
+  bool in_fixation = false;
+  GazeList intention;          ///< IntentionList (seed 4.2)
+  GazeList plist;              ///< PList (seed 4.2)
+  bool spontaneous_active = false;
+  bool nothing_visible = false;  ///< spontaneous looking found nothing to look at
+  // --- motion sensor: per figure ---
+  std::vector<std::uint16_t> visible_frames;  ///< frames of this episode in the periphery, moving
+  std::vector<std::int64_t> last_in_view;     ///< last frame the figure was in view and moving
+  std::vector<std::uint8_t> noticed;          ///< posted during this episode (an episode ends when it leaves view or stops)
+  std::vector<std::uint8_t> seen;             ///< ever fixated (walks steer around seen avoid figures)
+  // --- spontaneous looking ---
+  std::vector<CandidatePoint> candidates;     ///< capacity spontaneous_candidates
+  int candidate_count = 0;
+  int next_candidate = 0;
+  bool candidates_valid = false;
+  std::vector<Vec3> recent_points;            ///< inhibition of return ring
+  std::vector<double> recent_times;
+  int recent_next = 0;
+  // --- motor ---
+  MotorPhase motor = MotorPhase::Idle;
+  int motor_request = -1;
+  int path_next = 0;           ///< next waypoint of the walk
+  double walk_total_m = 0.0, walk_done_m = 0.0;
+  Vec3 hand = Vec3::Zero();    ///< end effector, world
+  Vec3 hand_from = Vec3::Zero(), hand_to = Vec3::Zero();
+  double hand_t = 0.0, hand_T = 0.0;  ///< s elapsed and Fitts' duration
+  int held = -1;               ///< figure in the hand
+  Vec3 held_offset = Vec3::Zero();
+  double motor_progress = 0.0; ///< [0, 1] of the motor activity in progress
+  // --- task queue manager ---
+  int first_request = 0;       ///< agent's requests in Scenario::requests order: indices in agent_requests
+  int request_count = 0;
+  int group_start = 0;         ///< first request (position in agent_requests) of the group running
+  int group_end = 0;           ///< one past its last
+  bool queue_done = false;
+  int first_net = 0;           ///< this agent's nets are SimState::nets[first_net, first_net + net_count)
+  int net_count = 0;
+  Rng rng;
+};
+
+struct FigureRuntime {
+  Vec3 position = Vec3::Zero();  ///< origin, world
+  Vec3 velocity = Vec3::Zero();  ///< m/s, from the last frame
+  double yaw_deg = 0.0;
+  int state = -1;
+  int held_by = -1;              ///< agent holding it
+  bool moving = false;
+};
+
+struct SimState {
+  std::int64_t frame = 0;
+  double time_s = 0.0;
+  std::uint64_t seed = 0;
+  std::vector<FigureRuntime> figures;
+  std::vector<Vec3> site_world;   ///< every site's world position this frame
+  std::vector<int> moving;        ///< figures moving this frame (capacity = figures)
+  std::vector<AgentState> agents;
+  std::vector<Net> nets;
+  std::vector<NetSite> net_sites;
+  std::vector<RequestPhase> requests;  ///< per Scenario::requests
+  std::vector<int> request_net;        ///< first net of each request
+  std::vector<int> request_net_count;
+  std::vector<int> agent_requests;     ///< request indices grouped by agent
+  std::vector<double> request_started_s;
+  std::vector<std::uint8_t> expectation;  ///< per request: expectation flag (seed 4.2.6)
+  FieldOfView* fov = nullptr;      ///< spontaneous looking's snapshot provider; not owned
+  std::unique_ptr<FieldOfView> default_fov;  ///< the object-level one when none was given
+  bool finished = false;
+};
+
+}  // namespace ava

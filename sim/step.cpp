@@ -1,0 +1,152 @@
+#include "sim/step.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/conspicuity.hpp"
+#include "sim/gazenet.hpp"
+#include "sim/motor.hpp"
+#include "sim/nets.hpp"
+#include "sim/world.hpp"
+
+namespace ava {
+
+SimState make_state(const Scenario& sc, std::uint64_t seed, FieldOfView* fov) {
+  SimState st;
+  st.seed = seed;
+  const std::size_t nf = sc.figures.size();
+  st.figures.resize(nf);
+  for (std::size_t i = 0; i < nf; ++i) {
+    const Figure& f = sc.figures[i];
+    st.figures[i].position = f.motion.waypoints.empty() ? f.position : motion_position(f, 0.0);
+    st.figures[i].yaw_deg = f.yaw_deg;
+    st.figures[i].state = f.states.names.empty() ? -1 : 0;
+  }
+  st.site_world.resize(sc.sites.size());
+  st.moving.reserve(nf);
+  st.agents.resize(sc.agents.size());
+  const ModelParameters& p = sc.settings.model;
+  for (std::size_t i = 0; i < sc.agents.size(); ++i) {
+    const AgentSpec& spec = sc.agents[i];
+    AgentState& a = st.agents[i];
+    a.body.feet = spec.position;
+    a.body.heading_deg = spec.heading_deg;
+    a.body.eye_height_m = spec.eye_height_m;
+    a.body.ipd_m = spec.ipd_m;
+    a.hand = hand_rest(spec, a.body);
+    a.visible_frames.assign(nf, 0);
+    a.last_in_view.assign(nf, -2);
+    a.noticed.assign(nf, 0);
+    a.seen.assign(nf, 0);
+    a.candidates.resize(static_cast<std::size_t>(std::max(1, p.spontaneous_candidates)));
+    a.recent_points.assign(8, Vec3::Zero());
+    a.recent_times.assign(8, -1e30);
+    // Each agent its own stream: run seed and agent seed mixed (no global generator).
+    a.rng.reseed(splitmix64(seed) ^ spec.seed, i);
+  }
+  build_nets(sc, st);
+  if (fov) {
+    st.fov = fov;
+  } else {
+    st.default_fov = std::make_unique<ObjectContrastFieldOfView>(sc);
+    st.fov = st.default_fov.get();
+  }
+  return st;
+}
+
+FrameLog make_frame_log(const Scenario& sc, const SimState& st) {
+  FrameLog log;
+  log.agents.resize(sc.agents.size());
+  std::size_t cap = 0;
+  for (const AgentState& a : st.agents) cap += a.intention.capacity() + a.plist.capacity() + 4;
+  log.entries.reserve(cap);
+  log.fixations.reserve(sc.agents.size());
+  return log;
+}
+
+namespace {
+
+void record_agent(const SimState& st, int agent, FrameLog& log) {
+  const AgentState& a = st.agents[agent];
+  AgentFrame& f = log.agents[agent];
+  f.feet = a.body.feet;
+  f.phase = a.phase;
+  f.he = a.he;
+  f.inflation_s = a.inflation_s;
+  f.active_nets = active_net_count(st, agent);
+  f.has_target = a.in_fixation;
+  f.target = a.in_fixation ? a.fixation_entry : GazeEntry{};
+  f.landed = a.in_fixation ? a.fixation_landed : -1;
+  // Lists as the seed's captions print them: the entry being attended stays
+  // at the head of its list until the gaze leaves it.
+  f.list_begin = static_cast<int>(log.entries.size());
+  auto shown = [&](Level level) {
+    int n = 0;
+    const bool cur = a.has_current && a.current_from_list && a.current.level == level &&
+                     a.phase != GazePhase::Start;
+    if (cur) {
+      log.entries.push_back(a.current);
+      ++n;
+    }
+    if (a.phase == GazePhase::Programming && a.pending_from_list && a.pending.level == level &&
+        !(cur && a.pending.same_target(a.current))) {
+      log.entries.push_back(a.pending);
+      ++n;
+    }
+    const GazeList& l = level == Level::Intentional ? a.intention : a.plist;
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      log.entries.push_back(l[i]);
+      ++n;
+    }
+    return n;
+  };
+  f.intention_count = shown(Level::Intentional);
+  f.plist_count = shown(Level::Exogenous);
+  f.spontaneous = f.intention_count == 0 && f.plist_count == 0;
+}
+
+bool all_done(const SimState& st) {
+  return std::all_of(st.agents.begin(), st.agents.end(), [](const AgentState& a) { return a.queue_done; });
+}
+
+}  // namespace
+
+void step(const Scenario& sc, SimState& st, FrameLog& log) {
+  log.frame = st.frame;
+  log.time_s = st.time_s;
+  log.entries.clear();
+  log.fixations.clear();
+  const int n = static_cast<int>(st.agents.size());
+  // 1. world
+  update_world(sc, st);
+  // 2. perceive
+  for (int i = 0; i < n; ++i) motion_sensor(sc, st, i);
+  // 3. nets post
+  for (int i = 0; i < n; ++i) {
+    task_queue_manager(sc, st, i);
+    update_nets(sc, st, i);
+  }
+  // 4. GazeNet arbitrates, head and eyes move
+  for (int i = 0; i < n; ++i) gaze_net(sc, st, i, log);
+  // 5. motor
+  for (int i = 0; i < n; ++i) motor_step(sc, st, i);
+  // 6. events
+  for (int i = 0; i < n; ++i) record_agent(st, i, log);
+  ++st.frame;
+  st.time_s = static_cast<double>(st.frame) * sc.dt();
+  const WorldContext ctx(sc, st);
+  if (sc.settings.duration_s > 0.0) {
+    st.finished = st.frame >= sc.frame_count();
+  } else if (sc.settings.end) {
+    st.finished = sc.settings.end->eval_bool(ctx) || st.frame >= sc.frame_count();
+  } else {
+    st.finished = all_done(st) || st.frame >= sc.frame_count();
+  }
+}
+
+void finish_run(const Scenario& sc, SimState& st, FrameLog& log) {
+  log.fixations.clear();
+  for (int i = 0; i < static_cast<int>(st.agents.size()); ++i) close_fixation(sc, st, i, log);
+}
+
+}  // namespace ava

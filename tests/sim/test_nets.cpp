@@ -1,0 +1,300 @@
+// The eye-behaviour nets (seed Table 4.1) on small scenarios whose answer is
+// known from the model's definition: memory-uncertainty intervals, limit and
+// duration conditions, locomotion thresholds and terrain, LimitNets, search.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "run_fixture.hpp"
+#include "sim/geometry.hpp"
+#include "sim/world.hpp"
+
+using namespace ava;
+using namespace ava::testing;
+
+namespace {
+
+/// Frames at which `name` newly appears on the agent's IntentionList.
+std::vector<std::int64_t> post_frames(const RunResult& r, const std::string& name, int agent = 0) {
+  std::vector<std::int64_t> out;
+  bool was = false;
+  for (const auto& f : r.frames) {
+    if (f.agent != agent) continue;
+    const bool is = contains(f.intention, name);
+    if (is && !was) out.push_back(f.frame);
+    was = is;
+  }
+  return out;
+}
+
+/// (post frame, frames since the last fixation on `name` ended): the memory of
+/// a site is as old as the last time it was seen.
+std::vector<std::pair<std::int64_t, std::int64_t>> repost_gaps(const RunResult& r, const std::string& name,
+                                                                int agent = 0) {
+  std::vector<std::pair<std::int64_t, std::int64_t>> out;
+  std::vector<std::int64_t> ends;
+  for (const auto& f : r.of(agent))
+    if (f.target == name) ends.push_back(f.end);
+  for (std::int64_t p : post_frames(r, name, agent)) {
+    std::int64_t last = -1;
+    for (std::int64_t e : ends)
+      if (e <= p) last = e;
+    if (last >= 0) out.emplace_back(p, p - last);
+  }
+  return out;
+}
+
+std::vector<Fix> fixations_on(const RunResult& r, const std::string& target, int agent = 0) {
+  std::vector<Fix> out;
+  for (const auto& f : r.of(agent))
+    if (f.target == target) out.push_back(f);
+  return out;
+}
+
+const char* kFixedTiming = "  model: {latency_cv: 0}\n";
+
+}  // namespace
+
+TEST(MonitorNet, PostsWhenTheMemoryUncertaintyThresholdIsReached) {
+  const Scenario sc = load(base_world("", ", distractibility: 0", kFixedTiming) +
+                           "requests:\n  - {action: monitor, object: lamp, sites: [bulb], threshold: 60}\n");
+  const RunResult r = run(sc, 1);
+  EXPECT_GE(fixations_on(r, "lamp.bulb").size(), 3u);
+  EXPECT_EQ(post_frames(r, "lamp.bulb").front(), 0);  // unseen at the start: posted at once
+  // Every later post comes exactly `threshold` frames after the glance (the
+  // memory refreshes when the glance is done).
+  const auto gaps = repost_gaps(r, "lamp.bulb");
+  ASSERT_GE(gaps.size(), 3u);
+  for (const auto& [frame, gap] : gaps) {
+    if (r.at(frame).target == "lamp.bulb") continue;  // still looking at it: the post is absorbed
+    EXPECT_EQ(gap, 60) << "post at frame " << frame;
+  }
+}
+
+TEST(MonitorNet, LimitConditionShortensTheThreshold) {
+  // The lamp turns yellow at 5 s: from then on the threshold is 20 frames.
+  const Scenario sc = load(base_world("", ", distractibility: 0", kFixedTiming) +
+                           "requests:\n  - {action: monitor, object: lamp, sites: [bulb], threshold: 75, "
+                           "limit: 'state(lamp) == \"yellow\"', limit_threshold: 20}\n");
+  const RunResult r = run(sc, 1);
+  int before = 0, after = 0;
+  for (const auto& [frame, gap] : repost_gaps(r, "lamp.bulb")) {
+    if (r.at(frame).target == "lamp.bulb") continue;  // still looking at it: the post is absorbed
+    if (frame < 150) {
+      EXPECT_EQ(gap, 75);
+      ++before;
+    } else if (frame - gap >= 150) {
+      EXPECT_EQ(gap, 20);
+      ++after;
+    }
+  }
+  EXPECT_GE(before, 1);
+  EXPECT_GE(after, 3);  // the limit makes glances far more frequent
+}
+
+TEST(MonitorNet, LimitMonitorAttendsOnlyAtTheLimit) {
+  const Scenario sc = load(base_world("", ", distractibility: 0", kFixedTiming) +
+                           "requests:\n  - {action: limit monitor, object: lamp, sites: [bulb], "
+                           "limit: 'state(lamp) == \"yellow\"', threshold: 30}\n");
+  const RunResult r = run(sc, 1);
+  const auto posts = post_frames(r, "lamp.bulb");
+  ASSERT_FALSE(posts.empty());
+  EXPECT_EQ(posts.front(), 150);  // yellow from 5 s = frame 150
+}
+
+TEST(MonitorNet, RunsOnlyWhileItsDurationConditionHolds) {
+  const Scenario sc = load(base_world("", ", distractibility: 0", kFixedTiming) +
+                           "requests:\n  - {action: monitor, object: lamp, sites: [bulb], threshold: 30, "
+                           "duration: 'time >= 2 and time < 6'}\n");
+  const RunResult r = run(sc, 1);
+  const auto posts = post_frames(r, "lamp.bulb");
+  ASSERT_GE(posts.size(), 3u);
+  EXPECT_EQ(posts.front(), 60);
+  EXPECT_LT(posts.back(), 180);
+  // Done when the condition stopped holding.
+  EXPECT_EQ(r.final_state.requests[0], RequestPhase::Done);
+}
+
+TEST(LocomotionNet, GlancesAtTheGoalEvery100FramesAndTheGroundEvery200) {
+  const Scenario sc = load(base_world("    - {name: flag, shape: box, size: [0.5, 0.5, 2], position: [0, 80, 0], "
+                                      "color: [1, 0, 0]}\n",
+                                      ", distractibility: 0", "  duration: 30\n  model: {latency_cv: 0}\n") +
+                           "requests:\n  - {action: walk, goal: flag}\n");
+  const RunResult r = run(sc, 1);
+  // Posted 100 frames after it was last seen (not while it is being looked at).
+  const auto goal = repost_gaps(r, "flag");
+  ASSERT_GE(goal.size(), 2u);
+  for (const auto& [frame, gap] : goal) {
+    if (r.at(frame).target == "flag") continue;  // still looking at it: the post is absorbed
+    EXPECT_EQ(gap, 100) << "post at " << frame;
+  }
+  const auto ground_posts = post_frames(r, "ground");
+  ASSERT_GE(ground_posts.size(), 3u);
+  EXPECT_EQ(ground_posts.front(), 200);  // the agent knows the ground it starts on
+  std::vector<Fix> ground;
+  for (const auto& f : r.of(0))
+    if (f.source == "LocomotionNet" && f.kind == "point") ground.push_back(f);
+  ASSERT_GE(ground.size(), 3u);
+  for (const Fix& g : ground) {
+    EXPECT_LT(g.point.z(), 0.01);  // a point on the ground ...
+    // ... about two steps ahead of the feet, travelling with them.
+    EXPECT_NEAR((g.point - r.at(g.start - 1).feet).norm(), 1.5, 1.3 / 30 + 1e-6);
+    const auto next = std::find_if(ground_posts.begin(), ground_posts.end(), [&](auto p) { return p > g.end; });
+    if (next != ground_posts.end()) {
+      EXPECT_EQ(*next - g.end, 200);
+    }
+  }
+}
+
+TEST(LocomotionNet, SlipperyGroundIsGlancedAtMoreOften) {
+  const std::string world =
+      base_world("    - {name: flag, shape: box, size: [0.5, 0.5, 2], position: [0, 80, 0], color: [1, 0, 0]}\n",
+                 ", distractibility: 0", "  duration: 20\n  model: {latency_cv: 0}\n");
+  const std::string terrain =
+      "  regions:\n    - {name: ice, box: [[-5, -5], [5, 100]]}\n  terrain:\n    - {name: ice_patch, kind: slippery, "
+      "region: ice}\n";
+  // Terrain goes under world:, before agents:.
+  std::string yaml = world;
+  yaml.insert(yaml.find("agents:"), terrain);
+  const RunResult slippery = run(load(yaml + "requests:\n  - {action: walk, goal: flag}\n"), 1);
+  const RunResult dry = run(load(world + "requests:\n  - {action: walk, goal: flag}\n"), 1);
+  const auto count_ground = [](const RunResult& r) {
+    int n = 0;
+    for (const auto& f : r.of(0)) n += f.source == "LocomotionNet" && f.kind == "point";
+    return n;
+  };
+  EXPECT_EQ(post_frames(slippery, "ground").front(), 50);  // slippery_ground_threshold_frames
+  EXPECT_GE(count_ground(slippery), 3 * count_ground(dry));
+}
+
+TEST(LimitNet, AvoidFiguresAreAttendedOnlyWithinOneMetre) {
+  const Scenario sc =
+      load(base_world("    - {name: flag, shape: box, size: [0.5, 0.5, 2], position: [0, 30, 0], color: [1, 0, 0]}\n"
+                      "    - {name: toy, shape: sphere, radius: 0.15, position: [0.9, 10, 0.15], color: [0, 0, 1]}\n",
+                      ", distractibility: 0", "  duration: 15\n") +
+           "requests:\n  - {action: walk, goal: flag, avoid: [toy]}\n");
+  const RunResult r = run(sc, 1);
+  const auto posts = post_frames(r, "toy");
+  ASSERT_FALSE(posts.empty());
+  // Edge-to-edge distance when first posted, and a frame earlier.
+  const auto edge = [&](std::int64_t frame) {
+    const Vec3 feet = r.at(frame).feet;
+    return std::hypot(feet.x() - 0.9, feet.y() - 10) - sc.settings.model.body_radius_m - 0.15;
+  };
+  EXPECT_LT(edge(posts.front()), 1.0);
+  EXPECT_GE(edge(posts.front() - 1), 1.0 - 1.3 / 30);  // crossed the limit on this frame
+  const auto fx = fixations_on(r, "toy");
+  EXPECT_TRUE(std::any_of(fx.begin(), fx.end(), [](const Fix& f) { return f.source == "LimitNet"; }));
+}
+
+TEST(SearchNet, ProgressivelyMoreAccurateSaccadesThenTheTarget) {
+  // The truck 40 degrees to the right, in view: each search saccade leaves
+  // search_error_ratio (0.4) of the error, then the truck itself is fixated.
+  const double ang = 40.0 * kRadPerDeg;
+  const std::string truck = "    - {name: truck, shape: box, size: [2, 2, 2], position: [" +
+                            std::to_string(-20 * std::sin(-ang)) + ", " + std::to_string(20 * std::cos(ang)) +
+                            ", 0], color: [1, 1, 1]}\n";
+  const Scenario sc = load(base_world(truck, ", distractibility: 0",
+                                      "  model: {latency_cv: 0, search_noise_deg: 0}\n") +
+                           "requests:\n  - {action: search, object: truck}\n");
+  const RunResult r = run(sc, 1);
+  std::vector<Fix> fx;
+  for (const auto& f : r.of(0))
+    if (f.source == "SearchNet") fx.push_back(f);
+  ASSERT_GE(fx.size(), 3u);
+  EXPECT_EQ(fx.back().kind, "figure");
+  EXPECT_EQ(fx.back().target, "truck");
+  const Vec3 eye(0, 0, sc.agents[0].eye_height_m);
+  const Vec3 centre = figure_centre(sc, r.final_state, sc.find_figure("truck").value());
+  double prev = 40.0;
+  for (std::size_t i = 0; i + 1 < fx.size(); ++i) {
+    const double err = angle_between_deg(fx[i].point - eye, centre - eye);
+    EXPECT_LT(err, prev) << "search saccade " << i;
+    EXPECT_NEAR(err / prev, 0.4, 0.08) << "search saccade " << i;
+    prev = err;
+  }
+  EXPECT_EQ(r.final_state.requests[0], RequestPhase::Done);
+}
+
+TEST(SearchNet, ScansWhenTheTargetIsOutOfView) {
+  // Behind-left of the agent: out of the 180-degree field at first.
+  const Scenario sc =
+      load(base_world("    - {name: truck, shape: box, size: [2, 2, 2], position: [-15, -8, 0], color: [1, 1, 1]}\n",
+                      ", distractibility: 0") +
+           "requests:\n  - {action: search, object: truck}\n");
+  const RunResult r = run(sc, 1);
+  std::vector<Fix> fx;
+  for (const auto& f : r.of(0))
+    if (f.source == "SearchNet") fx.push_back(f);
+  ASSERT_GE(fx.size(), 2u);
+  EXPECT_EQ(fx.back().target, "truck");
+  EXPECT_GT(std::abs(fx.front().head_pan) + 1.0, 1.0);  // the first scan turns away from straight ahead
+  EXPECT_EQ(r.final_state.requests[0], RequestPhase::Done);
+}
+
+TEST(MotionSensor, PostsAfterMoreThanPointFifteenSecondsInThePeriphery) {
+  // A ball starts moving at t = 1 s, 30 degrees to the right, 10 m away.
+  const Scenario sc = load(base_world("    - name: ball\n      shape: sphere\n      radius: 0.2\n      color: [1, 1, 0]\n"
+                                      "      motion: {path: [[5, 8.66, 1], [15, 8.66, 1]], speed: 2, start: 1}\n",
+                                      ", distractibility: 0") +
+                           "requests: []\n");
+  const RunResult r = run(sc, 1);
+  std::int64_t first = -1;
+  for (const auto& f : r.frames)
+    if (first < 0 && contains(f.plist, "ball")) first = f.frame;
+  // Moving from frame 31 on (velocities are frame differences): the 5th frame
+  // in view is past 0.15 s (4.5 frames at 30 Hz).
+  EXPECT_EQ(first, 35);
+}
+
+TEST(MotionSensor, IgnoresMotionSlowerThanOneArcminutePerSecond) {
+  // 10 m away: 1 arcmin/s is 2.9 mm/s. 2 mm/s is below it, 5 mm/s above.
+  auto first_post = [](double speed) {
+    const Scenario sc = load(base_world("    - name: ball\n      shape: sphere\n      radius: 0.2\n"
+                                        "      color: [1, 1, 0]\n      motion: {path: [[8.66, 5, 1], [8.66, 30, 1]], "
+                                        "speed: " + std::to_string(speed) + "}\n",
+                                        ", distractibility: 0") +
+                             "requests: []\n");
+    const RunResult r = run(sc, 1);
+    for (const auto& f : r.frames)
+      if (contains(f.plist, "ball")) return f.frame;
+    return std::int64_t{-1};
+  };
+  EXPECT_EQ(first_post(0.002), -1);
+  EXPECT_GE(first_post(0.005), 0);
+}
+
+TEST(MotionSensor, DoesNotSeeThroughWalls) {
+  const Scenario sc = load(base_world("    - {name: wall, shape: box, size: [0.2, 20, 3], position: [5, 5, 0], "
+                                      "color: [0.8, 0.8, 0.8]}\n"
+                                      "    - name: ball\n      shape: sphere\n      radius: 0.2\n      color: [1, 1, 0]\n"
+                                      "      motion: {path: [[8.66, 5, 1], [8.66, 12, 1]], speed: 2}\n",
+                                      ", distractibility: 0") +
+                           "requests: []\n");
+  const RunResult r = run(sc, 1);
+  for (const auto& f : r.frames) {
+    EXPECT_FALSE(contains(f.plist, "ball")) << "frame " << f.frame;
+    EXPECT_NE(f.target, "ball");
+  }
+}
+
+TEST(TaskQueueManager, SequencedRequestsWaitForTheMotorAndStartEyesOnExpectation) {
+  const std::string figs =
+      "    - name: bench\n      shape: box\n      size: [1.2, 0.6, 0.8]\n      position: [0, 6, 0]\n"
+      "      color: [0.5, 0.3, 0.2]\n      sites: {top: [0, 0, 0.8]}\n";
+  auto reach_post = [&](double confidence) {
+    const Scenario sc = load(base_world(figs, ", distractibility: 0, confidence: " + std::to_string(confidence)) +
+                             "requests:\n  - {action: walk, goal: bench}\n"
+                             "  - {action: reach, object: bench, sites: [top]}\n");
+    const RunResult r = run(sc, 1);
+    const auto posts = post_frames(r, "bench.top");
+    return posts.empty() ? std::int64_t{-1} : posts.front();
+  };
+  const std::int64_t novice = reach_post(0.0), expert = reach_post(1.0);
+  ASSERT_GE(novice, 0);
+  // Novice: eyes go to the reach site once 90 % of the walk is done; the expert
+  // knows where to reach from the start (seed 4.2.6).
+  EXPECT_EQ(expert, 0);
+  const double walk_s = (6 - 0.3 - 0.45) / 1.3;  // to within stop distance of the bench
+  EXPECT_NEAR(novice / 30.0, 0.9 * walk_s, 0.15);
+}
