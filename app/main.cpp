@@ -88,6 +88,7 @@ int cmd_run(const std::vector<std::string>& args) {
     if (a == "--out" || a == "--seed") {
       if (i + 1 >= args.size()) return usage_error(a + " needs a value");
       const std::string& v = args[++i];
+      if (v.rfind("--", 0) == 0) return usage_error(a + " needs a value, got option '" + v + "'");
       if (a == "--out") {
         out = v;
       } else if (!(seed = parse_seed(v))) {

@@ -231,7 +231,9 @@ void try_decide(const Scenario& sc, SimState& st, int agent) {
     if (!a.spontaneous_active) a.candidates_valid = false;  // a task or capture ends the episode
     begin_programming(sc, st, agent, e, from_list);
   } else {
-    serve_current(sc, st, agent);
+    // Nothing new to look at: a task glance is done though the eyes stay.
+    // A pursuit kept on by distraction stays on PList while it lasts.
+    if (!tracking(sc, st, agent)) serve_current(sc, st, agent);
     a.phase_t = 0.0;  // hold for another period before re-deciding
   }
 }

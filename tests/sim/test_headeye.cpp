@@ -263,7 +263,7 @@ TEST(HeadEyeShift, LargeShiftClampsEyesThenRealigns) {
   const ShiftPlan plan = plan_shift(b, s, target, lim, p);
   ASSERT_TRUE(plan.combined);
   EXPECT_NEAR(plan.head_goal.pan_deg, 60.0, 1.5);
-  EXPECT_NEAR(plan.head_s, std::hypot(plan.head_goal.pan_deg, plan.head_goal.tilt_deg) / 120.0, 1e-12);
+  EXPECT_NEAR(plan.head_s, std::hypot(plan.head_goal.pan_deg, plan.head_goal.tilt_deg) / ModelParameters{}.head_speed_deg_s, 1e-12);
 
   // End of the saccade: the eyes went only as far as their limit, the head is still on its way.
   HeadEyeState at = s;
@@ -386,7 +386,7 @@ TEST(HeadEyeHold, HeadTurnsPastThresholdEyesStayOnTarget) {
   hold_gaze(s, b, target, kDt, lim, p);  // 30 deg error: a catch-up jump
   ASSERT_LT(gaze_error_deg(b, s, target), 1e-9);
   // Eye beyond 20 deg: the head moves at head speed (pan and a little tilt toward the neck-base line).
-  EXPECT_NEAR(std::hypot(s.head.pan_deg, s.head.tilt_deg), 120.0 * kDt, 1e-9);
+  EXPECT_NEAR(std::hypot(s.head.pan_deg, s.head.tilt_deg), ModelParameters{}.head_speed_deg_s * kDt, 1e-9);
   EXPECT_GT(s.head.pan_deg, 1.9);
   for (int k = 0; k < 30; ++k) {
     hold_gaze(s, b, target, kDt, lim, p);

@@ -1,0 +1,135 @@
+// The step as an engine: deterministic (twin runs, a golden hash of the road
+// crossing's logs), no heap allocation inside step(), stages in order.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <new>
+#include <sstream>
+
+#include "run_fixture.hpp"
+#include "sim/motor.hpp"
+
+namespace {
+std::atomic<long long> g_allocs{0};
+}
+
+void* operator new(std::size_t n) {
+  g_allocs.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace ava;
+using namespace ava::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string scenario_path(const std::string& name) { return std::string(AVA_SOURCE_DIR) + "/scenarios/" + name; }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Runs through the real log writer into a fresh folder; returns the logs' text.
+std::string logs_of(const Scenario& sc, std::uint64_t seed, const std::string& tag) {
+  const fs::path dir = fs::temp_directory_path() / ("ava_test_step_" + tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    RunWriter w(sc, dir.string());
+    const SimState st = run_scenario(sc, seed, nullptr, [&](const SimState&, const FrameLog& log) { w.on_frame(log); });
+    w.commit(st, st.fov->name());
+  }
+  std::string all = slurp(dir / "fixations.csv") + slurp(dir / "frames.csv") + slurp(dir / "run.json");
+  fs::remove_all(dir);
+  return all;
+}
+
+}  // namespace
+
+TEST(Step, TwinRunsAreByteIdentical) {
+  for (const char* name : {"road_crossing.yaml", "park_walk.yaml", "ice_cream_search.yaml", "box_reach.yaml"}) {
+    const Scenario sc = load_scenario(scenario_path(name));
+    EXPECT_EQ(logs_of(sc, 5, "a"), logs_of(sc, 5, "b")) << name;
+  }
+}
+
+TEST(Step, SeedsChangeTheRun) {
+  const Scenario sc = load_scenario(scenario_path("road_crossing.yaml"));
+  EXPECT_NE(logs_of(sc, 1, "a"), logs_of(sc, 2, "b"));
+}
+
+TEST(Step, GoldenHashOfTheRoadCrossing) {
+  // Any change to the model's behaviour changes this hash: update it only
+  // together with the change, after checking the new logs make sense.
+  const Scenario sc = load_scenario(scenario_path("road_crossing.yaml"));
+  const std::string logs = logs_of(sc, 1, "golden");
+  const std::string run_json_tail = logs.substr(logs.find("{\n  \"program\""));
+  // run.json is left out: it holds the scenario's path, which depends on the checkout.
+  EXPECT_EQ(sha256_hex(logs.substr(0, logs.size() - run_json_tail.size())),
+            "95f19bdb1bb8637d9ff65445a54b5c4944731ee9abd7f48fcdfae5e282a91ef2");
+}
+
+TEST(Step, NoHeapAllocationInsideTheStep) {
+  for (const char* name : {"road_crossing.yaml", "park_walk.yaml", "ice_cream_search.yaml", "box_reach.yaml"}) {
+    const Scenario sc = load_scenario(scenario_path(name));
+    SimState st = make_state(sc, 3);
+    FrameLog log = make_frame_log(sc, st);
+    const long long before = g_allocs.load();
+    while (!st.finished) step(sc, st, log);
+    EXPECT_EQ(g_allocs.load() - before, 0) << name << ": allocations during " << st.frame << " steps";
+  }
+}
+
+TEST(Motor, FittsLaw) {
+  ModelParameters p;
+  // MT = a + b log2(2D/W): 0.4 m to a 5 cm grip is log2(16) = 4 bits.
+  EXPECT_NEAR(fitts_time_s(0.4, 0.05, p), p.fitts_a_s + 4 * p.fitts_b_s, 1e-12);
+  EXPECT_NEAR(fitts_time_s(0.1, 0.05, p), p.fitts_a_s + 2 * p.fitts_b_s, 1e-12);
+  EXPECT_DOUBLE_EQ(fitts_time_s(0.01, 0.05, p), p.fitts_a_s);  // inside the target: the intercept
+}
+
+TEST(Motor, WalksAtItsSpeedAndStopsShortOfTheGoal) {
+  const Scenario sc = load(base_world("    - {name: flag, shape: box, size: [1, 1, 1], position: [0, 10, 0], "
+                                      "color: [1, 0, 0]}\n") +
+                           "requests:\n  - {action: walk, goal: flag}\n");
+  const RunResult r = run(sc, 1);
+  const double speed = sc.agents[0].walk_speed_mps;
+  EXPECT_NEAR(r.at(30).feet.y(), 31 * speed / 30, 1e-9);  // one frame's walk per frame from frame 0
+  const double end = r.frames.back().feet.y();
+  EXPECT_NEAR(end, 10 - 0.5 - sc.settings.model.stop_distance_m, speed / 30);
+  EXPECT_EQ(r.final_state.requests[0], RequestPhase::Done);
+}
+
+TEST(Motor, ReachTakesFittsTimeAndCarriesTheBox) {
+  const Scenario sc = load_scenario(scenario_path("box_reach.yaml"));
+  SimState st = make_state(sc, 1);
+  FrameLog log = make_frame_log(sc, st);
+  const int box = sc.find_figure("box1").value();
+  const Vec3 start = st.figures[box].position;
+  std::int64_t reach_started = -1, reach_done = -1;
+  while (!st.finished) {
+    step(sc, st, log);
+    if (reach_started < 0 && st.requests[2] == RequestPhase::Running) reach_started = st.frame;
+    if (reach_done < 0 && st.requests[2] == RequestPhase::Done) reach_done = st.frame;
+  }
+  ASSERT_GT(reach_started, 0);
+  ASSERT_GT(reach_done, reach_started);
+  EXPECT_GE((reach_done - reach_started) / 30.0, sc.settings.model.fitts_a_s);
+  EXPECT_LE((reach_done - reach_started) / 30.0, sc.settings.model.fitts_a_s + 5 * sc.settings.model.fitts_b_s + 0.1);
+  // Fig. 4.5(e): box1 moved to the table's centre.
+  const Vec3 centre = st.site_world[sc.find_site("table.center").value()];
+  EXPECT_EQ(st.requests[3], RequestPhase::Done);
+  EXPECT_GT((st.figures[box].position - start).norm(), 0.2);
+  EXPECT_NEAR(std::hypot(st.figures[box].position.x() - centre.x(), st.figures[box].position.y() - centre.y()), 0.0,
+              0.25);
+}
