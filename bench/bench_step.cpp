@@ -3,6 +3,8 @@
 // allocation inside the step (counted here with a replacement operator new).
 #include <benchmark/benchmark.h>
 
+// The counting operator new below pairs malloc with free; GCC cannot see that through the replacement.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -29,14 +31,16 @@ namespace {
 /// walking to a goal while monitoring a light and the road.
 std::string scene(int agents, int objects) {
   std::string y = "ava: 1\nsettings: {frame_rate: 30, duration: 600}\nworld:\n  figures:\n";
-  y += "    - {name: ground, shape: plane, size: [400, 400, 0], position: [0, 0, 0], color: [0.5, 0.5, 0.45]}\n";
+  y += "    - {name: ground, shape: plane, size: [400, 400], position: [0, 0, 0], color: [0.5, 0.5, 0.45]}\n";
   y += "    - name: light\n      shape: box\n      size: [0.3, 0.3, 3]\n      position: [0, 0, 0]\n"
        "      sites: {lamp: [0, 0, 2.6]}\n      states: {schedule: [[0, green], [20, yellow], [25, red]], cycle: 40}\n";
   for (int i = 2; i < objects; ++i) {
     const double x = -90.0 + (i * 37 % 180), yv = -90.0 + (i * 53 % 180);
     const bool moving = i % 10 == 0;
     y += "    - name: obj" + std::to_string(i) + "\n      shape: " + (i % 3 == 0 ? "sphere\n      radius: 0.4" : "box\n      size: [0.8, 0.8, 1.2]") +
-         "\n      position: [" + std::to_string(x) + ", " + std::to_string(yv) + ", " + (i % 3 == 0 ? "0.4" : "0") + "]\n" +
+         (moving ? std::string("\n")
+                 : "\n      position: [" + std::to_string(x) + ", " + std::to_string(yv) + ", " + (i % 3 == 0 ? "0.4" : "0") +
+                       "]\n") +
          "      color: [" + std::to_string((i * 7 % 10) / 10.0) + ", " + std::to_string((i * 3 % 10) / 10.0) + ", 0.5]\n";
     if (moving)
       y += "      motion: {path: [[" + std::to_string(x) + ", " + std::to_string(yv) + ", 0], [" + std::to_string(-x) + ", " +

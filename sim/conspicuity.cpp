@@ -19,9 +19,8 @@ int ObjectContrastFieldOfView::conspicuous(const Scenario& sc, const SimState& s
   for (std::size_t i = 0; i < sc.figures.size(); ++i) {
     const int f = static_cast<int>(i);
     if (f == self) continue;
-    const PlacedShape s = placed_now(sc, st, f);
-    if (s.shape == Shape::Plane) continue;  // floors are the surround, not objects
-    const Vec3 c = centre_of_mass(s);
+    if (sc.figures[i].shape == Shape::Plane) continue;  // floors are the surround, not objects
+    const Vec3 c = st.figures[i].centre;
     const Vec3 rel = c - view.eye;
     const double dist = rel.norm();
     if (dist < 1e-6) continue;
@@ -31,10 +30,11 @@ int ObjectContrastFieldOfView::conspicuous(const Scenario& sc, const SimState& s
       continue;
     const Vec3 dir = rel / dist;
     // Visible when the ray to its centre meets it first.
-    const int hit = first_hit(sc, st, view.eye, dir, dist + bounding_radius(s), self);
+    const double r = st.figures[i].radius;
+    const int hit = first_hit(sc, st, view.eye, dir, dist + r, self);
     if (hit != f) continue;
-    const double r = bounding_radius(s);
-    seen_.push_back({f, c, dist, deg(std::atan2(r, dist)), dir});
+    const double ar = std::atan2(r, dist);
+    seen_.push_back({f, c, dist, deg(ar), dir, std::cos(ar), std::sin(ar)});
   }
   // Contrast of each against the mean colour of its neighbourhood: other
   // figures within three of its angular radii plus 5 deg, weighted by angular
@@ -45,11 +45,13 @@ int ObjectContrastFieldOfView::conspicuous(const Scenario& sc, const SimState& s
   for (const Seen& s : seen_) {
     const double hood = 3.0 * s.radius_deg + 5.0;
     const double hood_area = hood * hood;
+    const double ch = std::cos(hood * kRadPerDeg), sh = std::sin(hood * kRadPerDeg);
     double wr = 0, wg = 0, wb = 0, wsum = 0;
     for (const Seen& o : seen_) {
       if (o.figure == s.figure) continue;
-      const double sep = angle_between_deg(s.dir, o.dir);
-      if (sep > hood + o.radius_deg) continue;
+      // Within the neighbourhood when the separation is below hood + o's radius:
+      // compared as cosines, cos(a + b) = cos a cos b - sin a sin b.
+      if (s.dir.dot(o.dir) < ch * o.cos_r - sh * o.sin_r) continue;
       const double w = std::min(o.radius_deg * o.radius_deg, hood_area);
       const Color& oc = sc.figures[o.figure].color;
       wr += w * oc.r;

@@ -27,6 +27,7 @@ class ObjectContrastFieldOfView final : public FieldOfView {
     double dist;
     double radius_deg;  ///< angular radius
     Vec3 dir;
+    double cos_r, sin_r;  ///< of the angular radius
   };
   std::vector<Seen> seen_;  ///< scratch, capacity = figures
 };

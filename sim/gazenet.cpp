@@ -55,43 +55,49 @@ bool inhibited(const Scenario& sc, const SimState& st, const AgentState& a, cons
   return false;
 }
 
-/// Spontaneous looking (seed 4.2.5): the next conspicuous location not under
-/// inhibition of return; false when there is none ("looks nowhere new").
+/// The cached snapshot holds while nothing moved and the eyes did not.
+bool snapshot_current(const SimState& st, const AgentState& a, const Vec3& eye, const Vec3& gaze) {
+  return a.candidates_valid && st.moving.empty() && (eye - a.snapshot_eye).squaredNorm() < 1e-4 &&
+         gaze.dot(a.snapshot_gaze) > std::cos(0.5 * kRadPerDeg);
+}
+
+/// Spontaneous looking (seed 4.2.5): the most conspicuous location in view not
+/// under inhibition of return, so that locations are visited in succession;
+/// false when there is none ("looks nowhere new").
 bool next_spontaneous(const Scenario& sc, SimState& st, int agent, GazeEntry& out) {
   AgentState& a = st.agents[agent];
   const AgentSpec& spec = sc.agents[agent];
   const Vec3 eye = cyclopean_eye(a.body, a.he);
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    if (!a.candidates_valid || a.next_candidate >= a.candidate_count) {
-      ViewRequest view;
-      view.agent = agent;
-      view.eye = eye;
-      view.gaze = cyclopean_gaze(a.body, a.he);
-      view.h_fov_deg = spec.fov.peripheral_h_deg;
-      view.v_fov_deg = spec.fov.peripheral_v_deg;
-      a.candidate_count = st.fov->conspicuous(sc, st, view, std::span<CandidatePoint>(a.candidates));
-      a.next_candidate = 0;
-      a.candidates_valid = true;
+  const Vec3 gaze = cyclopean_gaze(a.body, a.he);
+  if (!snapshot_current(st, a, eye, gaze)) {
+    ViewRequest view;
+    view.agent = agent;
+    view.eye = eye;
+    view.gaze = gaze;
+    view.h_fov_deg = spec.fov.peripheral_h_deg;
+    view.v_fov_deg = spec.fov.peripheral_v_deg;
+    a.candidate_count = st.fov->conspicuous(sc, st, view, std::span<CandidatePoint>(a.candidates));
+    a.candidates_valid = true;
+    a.snapshot_eye = eye;
+    a.snapshot_gaze = gaze;
+  }
+  for (int i = 0; i < a.candidate_count; ++i) {
+    const CandidatePoint& c = a.candidates[i];
+    if (inhibited(sc, st, a, eye, c.point)) continue;
+    out = GazeEntry{};
+    out.level = Level::Spontaneous;
+    out.source = Source::SpontaneousNet;
+    out.net = -1;
+    if (c.figure >= 0 && c.whole_figure) {
+      out.kind = TargetKind::Figure;
+      out.index = c.figure;
+    } else {
+      out.kind = TargetKind::Point;
+      out.point = c.point;
+      out.index = c.figure;
     }
-    while (a.next_candidate < a.candidate_count) {
-      const CandidatePoint& c = a.candidates[a.next_candidate++];
-      if (inhibited(sc, st, a, eye, c.point)) continue;
-      out = GazeEntry{};
-      out.level = Level::Spontaneous;
-      out.source = Source::SpontaneousNet;
-      out.net = -1;
-      if (c.figure >= 0 && c.whole_figure) {
-        out.kind = TargetKind::Figure;
-        out.index = c.figure;
-      } else {
-        out.kind = TargetKind::Point;
-        out.point = c.point;
-        out.index = c.figure;
-      }
-      a.nothing_visible = false;
-      return true;
-    }
-    a.candidates_valid = false;  // all used or inhibited: one fresh snapshot
+    a.nothing_visible = false;
+    return true;
   }
   a.nothing_visible = a.candidate_count == 0;
   return false;

@@ -496,6 +496,7 @@ void update_locomotion(const Scenario& sc, SimState& st, Net& n, int net_index, 
     g.level = Level::Intentional;
     g.source = Source::LocomotionNet;
     g.net = net_index;
+    g.follow_agent = n.agent;
     if (!entry_outstanding(a, g)) a.intention.post(g);
   }
 }

@@ -86,7 +86,9 @@ std::string entry_name(const Scenario& sc, const GazeEntry& e) {
     case TargetKind::Figure: return sc.figures[e.index].name;
     case TargetKind::Point:
       switch (e.source) {
-        case Source::LocomotionNet: return "ground";
+        case Source::LocomotionNet:
+          if (e.travels_with_agent()) return "ground";
+          break;
         case Source::SearchNet: {
           return "search(" + (e.index >= 0 ? sc.figures[e.index].name : std::string("none")) + ")";
         }

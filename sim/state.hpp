@@ -45,8 +45,9 @@ struct GazeEntry {
   Level level = Level::Spontaneous;
   Source source = Source::SpontaneousNet;
   int net = -1;              ///< posting net (SimState::nets), -1 for the motion sensor / spontaneous
+  int follow_agent = -1;     ///< Point only: the walker whose ground-ahead point this is, -1 for a fixed point
   /// The locomotion ground glance is a point that travels with the walker.
-  bool travels_with_agent() const { return kind == TargetKind::Point && source == Source::LocomotionNet; }
+  bool travels_with_agent() const { return kind == TargetKind::Point && follow_agent >= 0; }
   bool same_target(const GazeEntry& o) const {
     if (kind != o.kind) return false;
     if (kind != TargetKind::Point) return index == o.index;
@@ -169,8 +170,9 @@ struct AgentState {
   // --- spontaneous looking ---
   std::vector<CandidatePoint> candidates;     ///< capacity spontaneous_candidates
   int candidate_count = 0;
-  int next_candidate = 0;
   bool candidates_valid = false;
+  Vec3 snapshot_eye = Vec3::Zero();   ///< where the cached snapshot was taken from
+  Vec3 snapshot_gaze = Vec3::Zero();
   std::vector<Vec3> recent_points;            ///< inhibition of return ring
   std::vector<double> recent_times;
   int recent_next = 0;
@@ -203,6 +205,8 @@ struct FigureRuntime {
   int state = -1;
   int held_by = -1;              ///< agent holding it
   bool moving = false;
+  Vec3 centre = Vec3::Zero();    ///< centre of mass this frame (cached by the world pass)
+  double radius = 0.0;           ///< bounding radius about the centre, m
 };
 
 struct SimState {

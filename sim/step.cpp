@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sim/conspicuity.hpp"
+#include "sim/geometry.hpp"
 #include "sim/gazenet.hpp"
 #include "sim/motor.hpp"
 #include "sim/nets.hpp"
@@ -21,6 +22,9 @@ SimState make_state(const Scenario& sc, std::uint64_t seed, FieldOfView* fov) {
     st.figures[i].position = f.motion.waypoints.empty() ? f.position : motion_position(f, 0.0);
     st.figures[i].yaw_deg = f.yaw_deg;
     st.figures[i].state = f.states.names.empty() ? -1 : 0;
+    const PlacedShape shape = placed(f, st.figures[i].position);
+    st.figures[i].centre = centre_of_mass(shape);
+    st.figures[i].radius = bounding_radius(shape);
   }
   st.site_world.resize(sc.sites.size());
   st.moving.reserve(nf);

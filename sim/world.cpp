@@ -90,6 +90,9 @@ void update_world(const Scenario& sc, SimState& st) {
     r.velocity = st.frame == 0 ? Vec3::Zero() : Vec3((r.position - before) / dt);
     r.moving = r.velocity.squaredNorm() > 1e-12;
     if (r.moving) st.moving.push_back(static_cast<int>(i));
+    const PlacedShape s = placed_now(sc, st, static_cast<int>(i));
+    r.centre = centre_of_mass(s);
+    r.radius = bounding_radius(s);
   }
   for (std::size_t i = 0; i < sc.sites.size(); ++i) {
     const Site& s = sc.sites[i];
@@ -118,7 +121,8 @@ PlacedShape placed_now(const Scenario& sc, const SimState& st, int figure) {
 }
 
 Vec3 figure_centre(const Scenario& sc, const SimState& st, int figure) {
-  return centre_of_mass(placed_now(sc, st, figure));
+  (void)sc;
+  return st.figures[figure].centre;
 }
 
 Vec3 entry_point(const Scenario& sc, const SimState& st, const GazeEntry& e) {
@@ -128,7 +132,7 @@ Vec3 entry_point(const Scenario& sc, const SimState& st, const GazeEntry& e) {
     case TargetKind::Figure:
       return figure_centre(sc, st, e.index);
     case TargetKind::Point:
-      if (e.travels_with_agent()) return ground_ahead(sc, st.agents[st.nets[e.net].agent]);
+      if (e.travels_with_agent()) return ground_ahead(sc, st.agents[e.follow_agent]);
       return e.point;
   }
   return e.point;
@@ -158,14 +162,14 @@ int first_hit(const Scenario& sc, const SimState& st, const Vec3& eye, const Vec
   double best_t = max_t;
   for (std::size_t i = 0; i < sc.figures.size(); ++i) {
     if (static_cast<int>(i) == ignore) continue;
-    const PlacedShape s = placed_now(sc, st, static_cast<int>(i));
-    // Cheap reject by the bounding sphere before the exact test.
-    const Vec3 c = centre_of_mass(s) - eye;
+    // Cheap reject by the bounding sphere (cached this frame) before the exact test.
+    const FigureRuntime& f = st.figures[i];
+    const Vec3 c = f.centre - eye;
     const double along = c.dot(dir);
-    const double r = bounding_radius(s);
+    const double r = f.radius;
     if (along < -r || along - r > best_t) continue;
     if ((c - along * dir).squaredNorm() > r * r) continue;
-    if (auto h = ray_hit(s, eye, dir, 1e-6, best_t)) {
+    if (auto h = ray_hit(placed_now(sc, st, static_cast<int>(i)), eye, dir, 1e-6, best_t)) {
       best_t = *h;
       best = static_cast<int>(i);
     }

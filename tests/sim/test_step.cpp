@@ -2,6 +2,8 @@
 // crossing's logs), no heap allocation inside step(), stages in order.
 #include <gtest/gtest.h>
 
+// The counting operator new below pairs malloc with free; GCC cannot see that through the replacement.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
@@ -76,7 +78,7 @@ TEST(Step, GoldenHashOfTheRoadCrossing) {
   const std::string run_json_tail = logs.substr(logs.find("{\n  \"program\""));
   // run.json is left out: it holds the scenario's path, which depends on the checkout.
   EXPECT_EQ(sha256_hex(logs.substr(0, logs.size() - run_json_tail.size())),
-            "95f19bdb1bb8637d9ff65445a54b5c4944731ee9abd7f48fcdfae5e282a91ef2");
+            "0bbcb43f88a000909cfa17d7ea8ba6b691234ad7881aece7098d07c2711fe455");
 }
 
 TEST(Step, NoHeapAllocationInsideTheStep) {
