@@ -43,7 +43,7 @@ std::string scene(int agents, int objects) {
                        "]\n") +
          "      color: [" + std::to_string((i * 7 % 10) / 10.0) + ", " + std::to_string((i * 3 % 10) / 10.0) + ", 0.5]\n";
     if (moving)
-      y += "      motion: {path: [[" + std::to_string(x) + ", " + std::to_string(yv) + ", 0], [" + std::to_string(-x) + ", " +
+      y += "      motion: {path: [[" + std::to_string(x) + ", " + std::to_string(yv) + ", 0], [" + std::to_string(x > 0 ? x - 30 : x + 30) + ", " +
            std::to_string(yv) + ", 0]], speed: 5}\n";
   }
   y += "agents:\n";

@@ -28,8 +28,15 @@ class ObjectContrastFieldOfView final : public FieldOfView {
     double radius_deg;  ///< angular radius
     Vec3 dir;
     double cos_r, sin_r;  ///< of the angular radius
+    double pan_deg, tilt_deg;  ///< direction in the world
+    double score;
+    int cell;                  ///< angular grid cell
   };
-  std::vector<Seen> seen_;  ///< scratch, capacity = figures
+  std::vector<Seen> seen_;        ///< scratch, capacity = figures
+  std::vector<int> cell_start_;   ///< angular grid: first item of each cell (+ end)
+  std::vector<int> cell_fill_;    ///< write cursor per cell
+  std::vector<int> cell_items_;   ///< indices into seen_, grouped by cell
+  std::vector<int> ranked_;       ///< best few by score, before the visibility test
 };
 
 }  // namespace ava

@@ -728,15 +728,25 @@ void Loader::settings(const Map& m) {
   if (auto v = m.opt("model")) {
     std::vector<std::string> names;
     for (const auto& p : param_specs()) names.emplace_back(p.name);
-    names.emplace_back("spontaneous_candidates");
+    // Whole-number constants.
+    struct IntSpec {
+      const char* name;
+      int ModelParameters::*d;
+    };
+    static const IntSpec kInts[] = {{"spontaneous_candidates", &ModelParameters::spontaneous_candidates},
+                                    {"plist_capacity", &ModelParameters::plist_capacity}};
+    for (const auto& p : kInts) names.emplace_back(p.name);
     const Map mm(*this, *v, names);
     for (const auto& [key, val] : mm.fields()) {
-      if (key == "spontaneous_candidates") {
+      bool whole = false;
+      for (const auto& p : kInts) {
+        if (key != p.name) continue;
         const double x = number(val, Range{1, 1000});
         if (x != std::floor(x)) fail(val, "expected a whole number in [1, 1000], got " + fmt(x));
-        st.model.spontaneous_candidates = static_cast<int>(x);
-        continue;
+        st.model.*(p.d) = static_cast<int>(x);
+        whole = true;
       }
+      if (whole) continue;
       for (const auto& p : param_specs())
         if (key == p.name) st.model.*(p.d) = number(val, p.range);
     }

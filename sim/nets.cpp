@@ -273,7 +273,7 @@ void build_nets(const Scenario& sc, SimState& st) {
     a.request_count = static_cast<int>(st.agent_requests.size()) - a.first_request;
     a.net_count = static_cast<int>(st.nets.size()) - a.first_net;
     a.intention.reserve(intention_cap);
-    a.plist.reserve(sc.figures.size() + 1);
+    a.plist.reserve(static_cast<std::size_t>(std::max(1, sc.settings.model.plist_capacity)));
     a.group_start = a.group_end = 0;
     a.queue_done = a.request_count == 0;
   }
@@ -698,6 +698,13 @@ void motion_sensor(const Scenario& sc, SimState& st, int agent) {
   const Vec3 eye_vel = st.figures[spec.figure].velocity;
   const double min_speed_rad_s = p.motion_min_speed_arcmin_s / 60.0 * kRadPerDeg;
   const auto min_frames = static_cast<std::uint16_t>(std::floor(p.motion_min_visible_s / sc.dt() + 1e-9) + 1);
+  // Tracked objects count against the capacity too: the one being looked at
+  // and the one the eyes are about to go to.
+  std::size_t held = a.plist.size() +
+                           (a.has_current && a.current_from_list && a.current.level == Level::Exogenous) +
+                           (a.phase == GazePhase::Programming && a.pending_from_list &&
+                            a.pending.level == Level::Exogenous);
+  const auto capacity = static_cast<std::size_t>(std::max(1, p.plist_capacity));
   for (int f : st.moving) {
     if (f == spec.figure || st.figures[f].held_by == agent) continue;
     const Vec3 rel = figure_centre(sc, st, f) - eye;
@@ -716,7 +723,7 @@ void motion_sensor(const Scenario& sc, SimState& st, int agent) {
     a.last_in_view[f] = st.frame;
     const bool foveal = angle_between_deg(gaze, rel) <= spec.fov.foveal_deg / 2;
     if (!foveal && a.visible_frames[f] < 60000) ++a.visible_frames[f];
-    if (a.noticed[f] || foveal || a.visible_frames[f] < min_frames) continue;
+    if (a.noticed[f] || foveal || a.visible_frames[f] < min_frames || held >= capacity) continue;
     const GazeEntry e = figure_entry(f, Level::Exogenous, Source::MotionSensor, -1);
     if (a.plist.contains(e) || (a.has_current && a.current.same_target(e)) ||
         (a.phase == GazePhase::Programming && a.pending.same_target(e))) {
@@ -726,8 +733,11 @@ void motion_sensor(const Scenario& sc, SimState& st, int agent) {
     // Occlusion is checked once, when the figure would be posted.
     const double dist = std::sqrt(d2);
     const int hit = first_hit(sc, st, eye, rel / dist, dist, spec.figure);
-    if (hit != -1 && hit != f) continue;
-    a.plist.post(e);
+    if (hit != -1 && hit != f) {
+      a.visible_frames[f] = 0;  // hidden: it must be in view another 0.15 s before it counts
+      continue;
+    }
+    if (a.plist.post(e)) ++held;
     a.noticed[f] = 1;
   }
 }

@@ -30,6 +30,7 @@ struct ModelParameters {
   // --- Motion in the periphery (seed 4.2.3, Yarbus 1967) ----------------------------
   double motion_min_visible_s = 0.15;        ///< s; visible longer than this (seed 4.2.3, Yarbus 1967)
   double motion_min_speed_arcmin_s = 1.0;    ///< arcmin/s; faster than this (seed 4.2.3, Yarbus 1967)
+  int plist_capacity = 4;                    ///< moving objects held on PList at once: about four can be tracked (Pylyshyn and Storm 1988)
 
   // --- Head-eye coordination (seed Appendix A) -------------------------------------
   double head_threshold_h_deg = 20.0;  ///< deg; larger horizontal shifts move the head (seed App. A; Freedman and Sparks 1997)

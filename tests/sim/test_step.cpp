@@ -135,3 +135,31 @@ TEST(Motor, ReachTakesFittsTimeAndCarriesTheBox) {
   EXPECT_NEAR(std::hypot(st.figures[box].position.x() - centre.x(), st.figures[box].position.y() - centre.y()), 0.0,
               0.25);
 }
+
+TEST(Motor, WalksToAPointGoal) {
+  const Scenario sc = load(base_world("") + "requests:\n  - {action: walk, goal: [3, 6]}\n");
+  const RunResult r = run(sc, 1);
+  const Vec3 end = r.frames.back().feet;
+  EXPECT_LE(std::hypot(end.x() - 3, end.y() - 6), sc.settings.model.stop_distance_m + 1e-9);
+  EXPECT_EQ(r.final_state.requests[0], RequestPhase::Done);
+  // Its goal glances name the point.
+  bool goal = false;
+  for (const auto& f : r.of(0)) goal |= f.source == "LocomotionNet" && f.kind == "point" && f.point.z() == 0.0 &&
+                                         std::hypot(f.point.x() - 3, f.point.y() - 6) < 1e-9;
+  EXPECT_TRUE(goal);
+}
+
+TEST(MotionSensor, PListHoldsAboutFourMovingObjects) {
+  // Eight balls move across the periphery together: PList never holds more
+  // than plist_capacity (Pylyshyn and Storm 1988).
+  std::string balls;
+  for (int i = 0; i < 8; ++i) {
+    const std::string y = std::to_string(6 + i);
+    balls += "    - name: ball" + std::to_string(i) + "\n      shape: sphere\n      radius: 0.2\n      color: [1, 1, 0]\n"
+             "      motion: {path: [[4, " + y + ", 1], [30, " + y + ", 1]], speed: 2}\n";
+  }
+  const RunResult r = run(load(base_world(balls, ", distractibility: 0") + "requests: []\n"), 1);
+  std::size_t most = 0;
+  for (const auto& f : r.frames) most = std::max(most, f.plist.size());
+  EXPECT_EQ(most, 4u);
+}
