@@ -3,27 +3,11 @@
 // allocation inside the step (counted here with a replacement operator new).
 #include <benchmark/benchmark.h>
 
-// The counting operator new below pairs malloc with free; GCC cannot see that through the replacement.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <string>
 
 #include "sim/loader.hpp"
 #include "sim/step.hpp"
-
-namespace {
-std::atomic<long long> g_allocs{0};
-}
-
-void* operator new(std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }  // NOLINT: pairs with the malloc above
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/alloc_counter.hpp"
 
 namespace {
 
@@ -66,14 +50,14 @@ void run_bench(benchmark::State& state, int agents, int objects) {
   ava::SimState st = ava::make_state(sc, 1);
   ava::FrameLog log = ava::make_frame_log(sc, st);
   for (int i = 0; i < 60; ++i) ava::step(sc, st, log);  // warm: every net started
-  const long long before = g_allocs.load();
+  const long long before = ava::testing::g_allocations.load();
   long long frames = 0;
   for (auto _ : state) {
     ava::step(sc, st, log);
     benchmark::DoNotOptimize(st.agents.data());
     ++frames;
   }
-  const long long allocs = g_allocs.load() - before;
+  const long long allocs = ava::testing::g_allocations.load() - before;
   state.counters["agents"] = agents;
   state.counters["objects"] = objects;
   state.counters["s_per_agent_frame"] =

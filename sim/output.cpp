@@ -42,9 +42,14 @@ void write_or_throw(std::FILE* f, const std::string& s, const std::string& what)
     throw std::runtime_error("cannot write " + what + ": " + std::strerror(errno));
 }
 
-/// Cyclopean eye angles: the mean of both eyes (vergence leaves them apart).
-PanTilt mean_eye(const HeadEyeState& he) {
-  return {0.5 * (he.eye[0].pan_deg + he.eye[1].pan_deg), 0.5 * (he.eye[0].tilt_deg + he.eye[1].tilt_deg)};
+/// ",head_pan,head_tilt,eye_pan,eye_tilt": the eyes as their mean (vergence leaves them apart).
+void append_angles(std::string& s, const HeadEyeState& he) {
+  const double eye_pan = 0.5 * (he.eye[0].pan_deg + he.eye[1].pan_deg);
+  const double eye_tilt = 0.5 * (he.eye[0].tilt_deg + he.eye[1].tilt_deg);
+  for (double v : {he.head.pan_deg, he.head.tilt_deg, eye_pan, eye_tilt}) {
+    s += ',';
+    appendf(s, "%.3f", v);
+  }
 }
 
 void json_string(std::string& out, const std::string& s) {
@@ -109,6 +114,10 @@ std::string landed_name(const Scenario& sc, int figure, const Vec3& point) {
   return point.z() < 0.05 ? "ground" : "none";
 }
 
+std::string target_name(const Scenario& sc, const GazeEntry& e, int landed, const Vec3& point) {
+  return e.kind == TargetKind::Point ? landed_name(sc, landed, point) : entry_name(sc, e);
+}
+
 RunWriter::RunWriter(const Scenario& sc, const std::string& dir) : sc_(sc), dir_(dir) {
   const std::string tag = ".tmp-ava";
   for (const char* name : {"fixations.csv", "frames.csv", "run.json"}) {
@@ -150,9 +159,7 @@ void RunWriter::fixation_rows() {
     s += ',';
     appendf(s, "%.1f", (r.end_s - r.start_s) * 1000.0);
     s += ',';
-    const std::string target =
-        r.entry.kind == TargetKind::Point ? landed_name(sc_, r.landed, r.point) : entry_name(sc_, r.entry);
-    s += csv_field(target);
+    s += csv_field(target_name(sc_, r.entry, r.landed, r.point));
     s += ',';
     s += to_string(r.entry.kind);
     s += ',';
@@ -163,11 +170,7 @@ void RunWriter::fixation_rows() {
       s += ',';
       appendf(s, "%.4f", r.point[k]);
     }
-    const PanTilt eye = mean_eye(r.he);
-    for (double v : {r.he.head.pan_deg, r.he.head.tilt_deg, eye.pan_deg, eye.tilt_deg}) {
-      s += ',';
-      appendf(s, "%.3f", v);
-    }
+    append_angles(s, r.he);
     s += '\n';
     write_or_throw(fix_, s, tmp_[0]);
   }
@@ -190,8 +193,7 @@ void RunWriter::on_frame(const FrameLog& log) {
     }
     s += ',';
     if (f.has_target) {
-      s += csv_field(f.target.kind == TargetKind::Point ? landed_name(sc_, f.landed, f.target.point)
-                                                        : entry_name(sc_, f.target));
+      s += csv_field(target_name(sc_, f.target, f.landed, f.target.point));
       s += ',';
       s += to_string(f.target.level);
     } else {
@@ -211,11 +213,7 @@ void RunWriter::on_frame(const FrameLog& log) {
     list(f.list_begin + f.intention_count, f.plist_count);
     s += ',';
     s += f.spontaneous ? "yes" : "no";
-    const PanTilt eye = mean_eye(f.he);
-    for (double v : {f.he.head.pan_deg, f.he.head.tilt_deg, eye.pan_deg, eye.tilt_deg}) {
-      s += ',';
-      appendf(s, "%.3f", v);
-    }
+    append_angles(s, f.he);
     s += '\n';
   }
   write_or_throw(frames_, s, tmp_[1]);

@@ -28,6 +28,9 @@ std::string entry_name(const Scenario& sc, const GazeEntry& e);
 /// ground with no figure, "none" for a point in empty space.
 std::string landed_name(const Scenario& sc, int figure, const Vec3& point);
 
+/// The `target` column: the entry's name, or for a point what it landed on.
+std::string target_name(const Scenario& sc, const GazeEntry& e, int landed, const Vec3& point);
+
 class RunWriter {
  public:
   /// Opens temporary files in `dir` (which must exist). Throws std::runtime_error.

@@ -53,9 +53,7 @@ inline RunResult run(const Scenario& sc, std::uint64_t seed) {
   RunResult r;
   auto on_frame = [&](const SimState&, const FrameLog& log) {
     for (const FixationRecord& x : log.fixations) {
-      r.fixations.push_back({x.agent, x.start_frame, x.end_frame,
-                             x.entry.kind == TargetKind::Point ? landed_name(sc, x.landed, x.point)
-                                                               : entry_name(sc, x.entry),
+      r.fixations.push_back({x.agent, x.start_frame, x.end_frame, target_name(sc, x.entry, x.landed, x.point),
                              to_string(x.entry.kind), to_string(x.entry.level), to_string(x.entry.source), x.point,
                              x.he.head.pan_deg, x.he.head.tilt_deg});
     }
@@ -67,8 +65,7 @@ inline RunResult run(const Scenario& sc, std::uint64_t seed) {
       for (int k = 0; k < f.plist_count; ++k)
         v.plist.push_back(entry_name(sc, log.entries[f.list_begin + f.intention_count + k]));
       if (f.has_target) {
-        v.target = f.target.kind == TargetKind::Point ? landed_name(sc, f.landed, f.target.point)
-                                                      : entry_name(sc, f.target);
+        v.target = target_name(sc, f.target, f.landed, f.target.point);
         v.level = to_string(f.target.level);
       }
       r.frames.push_back(std::move(v));

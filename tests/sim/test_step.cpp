@@ -2,29 +2,13 @@
 // crossing's logs), no heap allocation inside step(), stages in order.
 #include <gtest/gtest.h>
 
-// The counting operator new below pairs malloc with free; GCC cannot see that through the replacement.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#include <atomic>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <new>
 #include <sstream>
 
 #include "run_fixture.hpp"
 #include "sim/motor.hpp"
-
-namespace {
-std::atomic<long long> g_allocs{0};
-}
-
-void* operator new(std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/alloc_counter.hpp"
 
 using namespace ava;
 using namespace ava::testing;
@@ -86,9 +70,9 @@ TEST(Step, NoHeapAllocationInsideTheStep) {
     const Scenario sc = load_scenario(scenario_path(name));
     SimState st = make_state(sc, 3);
     FrameLog log = make_frame_log(sc, st);
-    const long long before = g_allocs.load();
+    const long long before = ava::testing::g_allocations.load();
     while (!st.finished) step(sc, st, log);
-    EXPECT_EQ(g_allocs.load() - before, 0) << name << ": allocations during " << st.frame << " steps";
+    EXPECT_EQ(ava::testing::g_allocations.load() - before, 0) << name << ": allocations during " << st.frame << " steps";
   }
 }
 
