@@ -17,6 +17,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 
 add_subdirectory(sim)
+add_subdirectory(viz)
 add_subdirectory(app)
 
 if(AVA_BUILD_TESTS)

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,8 @@
 #include "sim/loader.hpp"
 #include "sim/output.hpp"
 #include "sim/run.hpp"
+#include "viz/osmesa_fov.hpp"
+#include "viz/png.hpp"
 
 namespace fs = std::filesystem;
 
@@ -26,7 +29,7 @@ constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
 
 const char* kUsage =
-    "usage: ava run SCENARIO --out DIR [--seed N] [--quiet]\n"
+    "usage: ava run SCENARIO --out DIR [--seed N] [--quiet] [--snapshots] [--object-contrast]\n"
     "       ava validate SCENARIO\n"
     "       ava --help | --version\n"
     "\n"
@@ -42,6 +45,10 @@ const char* kUsage =
     "  --seed N   run seed, a non-negative integer (default: the scenario's settings.seed)\n"
     "  --quiet    no progress on stderr (progress shows only on a terminal, for\n"
     "             runs longer than a second)\n"
+    "  --snapshots  write each spontaneous-looking snapshot into DIR/snapshots/:\n"
+    "             AGENT_fFRAME_view.png, _conspicuity.png and _points.png\n"
+    "  --object-contrast  spontaneous looking by object-level colour contrast\n"
+    "             instead of the rendered snapshot (faster, coarser)\n"
     "\n"
     "exit codes: 0 done, 1 a check failed, 2 bad input or usage, 3 internal error\n";
 
@@ -82,7 +89,7 @@ int cmd_validate(const std::vector<std::string>& args) {
 int cmd_run(const std::vector<std::string>& args) {
   std::optional<std::string> scenario, out;
   std::optional<std::uint64_t> seed;
-  bool quiet = false;
+  bool quiet = false, snapshots = false, object_contrast = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--out" || a == "--seed") {
@@ -96,6 +103,10 @@ int cmd_run(const std::vector<std::string>& args) {
       }
     } else if (a == "--quiet") {
       quiet = true;
+    } else if (a == "--snapshots") {
+      snapshots = true;
+    } else if (a == "--object-contrast") {
+      object_contrast = true;
     } else if (a.rfind("--", 0) == 0) {
       return usage_error("unknown option '" + a + "'");
     } else if (!scenario) {
@@ -105,6 +116,7 @@ int cmd_run(const std::vector<std::string>& args) {
     }
   }
   if (!scenario) return usage_error("run needs a SCENARIO");
+  if (snapshots && object_contrast) return usage_error("--snapshots needs the rendered snapshot, not --object-contrast");
   if (!out) return usage_error("run needs --out DIR");
   ava::Scenario sc;
   try {
@@ -121,13 +133,36 @@ int cmd_run(const std::vector<std::string>& args) {
     return kExitBadInput;
   }
   const bool progress = !quiet && isatty(STDERR_FILENO);
+  const fs::path snap_dir = fs::path(*out) / "snapshots";
   try {
+    // The field of view spontaneous looking asks for: the OSMesa snapshot
+    // unless the object-level measure was asked for.
+    std::unique_ptr<ava::viz::OsmesaFieldOfView> fov;
+    if (!object_contrast) {
+      ava::viz::SnapshotSink sink;
+      if (snapshots) {
+        fs::create_directories(snap_dir);
+        sink = [&sc, snap_dir](int agent, std::int64_t frame, const ava::viz::Snapshot& snap,
+                               const ava::viz::ContrastPass& contrast, std::span<const ava::viz::Pick> picks) {
+          char name[64];
+          std::snprintf(name, sizeof name, "_f%06lld", static_cast<long long>(frame));
+          ava::viz::write_snapshot_pngs((snap_dir / (sc.agents[agent].name + name)).string(), snap, contrast, picks);
+        };
+      }
+      try {
+        fov = std::make_unique<ava::viz::OsmesaFieldOfView>(sc, sink);
+      } catch (const ava::viz::MeshError& e) {
+        std::cerr << sc.path << ": " << e.what() << "\n";
+        if (created) fs::remove_all(*out, ec);
+        return kExitBadInput;
+      }
+    }
     ava::RunWriter writer(sc, *out);
     const auto t0 = std::chrono::steady_clock::now();  // progress display only, never the simulation
     auto last = t0;
     bool shown = false;
     const std::int64_t total = sc.frame_count();
-    const ava::SimState st = ava::run_scenario(sc, seed.value_or(sc.settings.seed), nullptr,
+    const ava::SimState st = ava::run_scenario(sc, seed.value_or(sc.settings.seed), fov.get(),
                                                [&](const ava::SimState& s, const ava::FrameLog& log) {
                                                  writer.on_frame(log);
                                                  if (!progress) return;

@@ -99,7 +99,8 @@ bool next_spontaneous(const Scenario& sc, SimState& st, int agent, GazeEntry& ou
     a.nothing_visible = false;
     return true;
   }
-  a.nothing_visible = a.candidate_count == 0;
+  // Nothing in view, or everything in view looked at within the inhibition window.
+  a.nothing_visible = true;
   return false;
 }
 

@@ -723,6 +723,21 @@ void Loader::settings(const Map& m) {
     else if (s == "rgb") st.conspicuity_space = ColorSpace::Rgb;
     else fail(*v, "expected luv or rgb, got " + quote(s) + suggest(s, {"luv", "rgb"}));
   }
+  if (auto v = m.opt("snapshot")) {
+    const Map sm(*this, *v, {"width", "height", "h_fov", "neighbourhood", "multiscale", "spread"});
+    SnapshotSettings& ss = st.snapshot;
+    auto whole = [&](const Val& x, double lo, double hi, const char* unit) {
+      const double d = number(x, Range{lo, hi, false, false, unit});
+      if (d != std::floor(d)) fail(x, "expected a whole number in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(d));
+      return static_cast<int>(d);
+    };
+    if (auto x = sm.opt("width")) ss.width = whole(*x, 16, 4096, "pixels");
+    if (auto x = sm.opt("height")) ss.height = whole(*x, 16, 4096, "pixels");
+    if (auto x = sm.opt("h_fov")) ss.h_fov_deg = number(*x, Range{0, 170, true, false, "degrees"});
+    if (auto x = sm.opt("neighbourhood")) ss.neighbourhood_px = whole(*x, 1, 64, "pixels");
+    if (auto x = sm.opt("multiscale")) ss.multiscale = boolean(*x);
+    if (auto x = sm.opt("spread")) ss.spread_px = whole(*x, 1, 1000, "pixels");
+  }
   if (auto v = m.raw("sky")) st.sky = color(*v);
   if (auto v = m.raw("ground_color")) st.ground = color(*v);
   if (auto v = m.opt("model")) {
@@ -1626,8 +1641,8 @@ Scenario Loader::run() {
   }
   if (auto v = m.opt("description")) string(*v, "a text");
   if (auto v = m.opt("settings"))
-    settings(Map(*this, *v, {"frame_rate", "duration", "end", "max_duration", "seed", "conspicuity", "sky",
-                             "ground_color", "model"}));
+    settings(Map(*this, *v, {"frame_rate", "duration", "end", "max_duration", "seed", "conspicuity", "snapshot",
+                             "sky", "ground_color", "model"}));
   if (auto wv = m.opt("world")) {
     const Map w(*this, *wv, {"bounds", "figures", "regions", "terrain"});
     if (auto b = w.opt("bounds")) {

@@ -178,6 +178,8 @@ void RunWriter::fixation_rows() {
 
 void RunWriter::on_frame(const FrameLog& log) {
   fixations_.insert(fixations_.end(), log.fixations.begin(), log.fixations.end());
+  nothing_new_.resize(sc_.agents.size(), 0);
+  for (std::size_t i = 0; i < log.agents.size(); ++i) nothing_new_[i] += log.agents[i].nothing_new;
   std::string& s = line_;
   s.clear();
   for (std::size_t i = 0; i < log.agents.size(); ++i) {
@@ -219,7 +221,8 @@ void RunWriter::on_frame(const FrameLog& log) {
   write_or_throw(frames_, s, tmp_[1]);
 }
 
-std::string run_json(const Scenario& sc, const SimState& st, const std::string& fov_name) {
+std::string run_json(const Scenario& sc, const SimState& st, const std::string& fov_name,
+                     const std::vector<long long>& nothing_new) {
   std::string j = "{\n  \"program\": \"ava\",\n  \"version\": \"" AVA_VERSION "\",\n  \"scenario\": {\"path\": ";
   json_string(j, sc.path);
   j += ", \"sha256\": \"" + sc.sha256 + "\"},\n  \"seed\": ";
@@ -246,7 +249,14 @@ std::string run_json(const Scenario& sc, const SimState& st, const std::string& 
     if (i) j += ", ";
     json_string(j, sc.agents[i].name);
   }
-  j += "],\n  \"requests\": [";
+  j += "],\n  \"frames_with_nothing_new_in_view\": {";
+  for (std::size_t i = 0; i < sc.agents.size(); ++i) {
+    if (i) j += ", ";
+    json_string(j, sc.agents[i].name);
+    j += ": ";
+    appendi(j, i < nothing_new.size() ? nothing_new[i] : 0);
+  }
+  j += "},\n  \"requests\": [";
   for (std::size_t i = 0; i < sc.requests.size(); ++i) {
     const Request& r = sc.requests[i];
     if (i) j += ", ";
@@ -265,7 +275,7 @@ std::string run_json(const Scenario& sc, const SimState& st, const std::string& 
 void RunWriter::commit(const SimState& st, const std::string& fov_name) {
   fixation_rows();
   std::FILE* js = open_or_throw(tmp_[2]);
-  const std::string j = run_json(sc_, st, fov_name);
+  const std::string j = run_json(sc_, st, fov_name, nothing_new_);
   const bool ok = std::fwrite(j.data(), 1, j.size(), js) == j.size();
   const bool closed = std::fclose(js) == 0;
   if (!ok || !closed) throw std::runtime_error("cannot write " + tmp_[2]);

@@ -53,11 +53,15 @@ class RunWriter {
   std::vector<std::string> final_;
   std::string line_;               ///< reused row buffer
   std::vector<FixationRecord> fixations_;  ///< written at commit, by agent then start frame
+  std::vector<long long> nothing_new_;     ///< per agent: frames spontaneous looking found nothing new
   bool committed_ = false;
 };
 
 /// The JSON text of run.json (deterministic: no times, no host names).
-std::string run_json(const Scenario& sc, const SimState& st, const std::string& fov_name);
+/// `nothing_new` (per agent, may be empty): frames in which spontaneous looking
+/// had nothing new in view to look at.
+std::string run_json(const Scenario& sc, const SimState& st, const std::string& fov_name,
+                     const std::vector<long long>& nothing_new = {});
 
 /// Quote a CSV field when it needs it (RFC 4180).
 std::string csv_field(const std::string& s);

@@ -163,6 +163,17 @@ struct Request {
 
 enum class ColorSpace : std::uint8_t { Rgb, Luv };
 
+/// The spontaneous-looking snapshot (seed 4.2.5: "a 1000x400 snapshot of the
+/// agent's field of view") and its contrast pass.
+struct SnapshotSettings {
+  int width = 1000;          ///< pixels [16, 4096]
+  int height = 400;          ///< pixels [16, 4096]
+  double h_fov_deg = 120.0;  ///< horizontal field of the snapshot (0, 170] deg; a pinhole image cannot cover 180
+  int neighbourhood_px = 4;  ///< radius of the surround a pixel is compared with [1, 64]
+  bool multiscale = false;   ///< centre-surround at radius r, 2r and 4r, averaged
+  int spread_px = 40;        ///< chosen locations at least this far apart (non-maximum suppression) [1, 1000]
+};
+
 struct Settings {
   double frame_rate_hz = 30.0;   ///< frames per second (0, 1000]; 30 keeps the seed's frame numbers
   double duration_s = 0.0;       ///< s; > 0 fixed length, else run until `end` or all requests done
@@ -170,6 +181,7 @@ struct Settings {
   double max_duration_s = 600.0; ///< s; hard stop when neither is set
   std::uint64_t seed = 1;        ///< default run seed (`--seed` overrides)
   ColorSpace conspicuity_space = ColorSpace::Luv;  ///< colour space of the conspicuity measure
+  SnapshotSettings snapshot;
   Color sky{0.62, 0.74, 0.90};   ///< background colour above the horizon
   Color ground{0.45, 0.50, 0.40};///< background colour below it
   ModelParameters model;

@@ -161,7 +161,7 @@ struct AgentState {
   GazeList intention;          ///< IntentionList (seed 4.2)
   GazeList plist;              ///< PList (seed 4.2)
   bool spontaneous_active = false;
-  bool nothing_visible = false;  ///< spontaneous looking found nothing to look at
+  bool nothing_visible = false;  ///< spontaneous looking found nothing new to look at (blank view, or all inhibited)
   // --- motion sensor: per figure ---
   std::vector<std::uint16_t> visible_frames;  ///< frames of this episode in the periphery, moving
   std::vector<std::int64_t> last_in_view;     ///< last frame the figure was in view and moving

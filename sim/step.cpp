@@ -107,6 +107,7 @@ void record_agent(const SimState& st, int agent, FrameLog& log) {
   f.intention_count = shown(Level::Intentional);
   f.plist_count = shown(Level::Exogenous);
   f.spontaneous = f.intention_count == 0 && f.plist_count == 0;
+  f.nothing_new = f.spontaneous && a.nothing_visible;
 }
 
 bool all_done(const SimState& st) {

@@ -37,6 +37,7 @@ struct AgentFrame {
   GazeEntry target;
   int landed = -1;
   bool spontaneous = false;    ///< both lists empty: spontaneous looking active
+  bool nothing_new = false;    ///< spontaneous looking found nothing in view it may look at
   int list_begin = 0;          ///< IntentionList then PList entries in FrameLog::entries
   int intention_count = 0;
   int plist_count = 0;

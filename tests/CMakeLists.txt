@@ -13,6 +13,7 @@ function(ava_add_tests layer libs)
   endforeach()
 endfunction()
 ava_add_tests(sim ava_sim)
+ava_add_tests(viz "ava_viz;ava_sim")
 ava_add_tests(app ava_sim)
 # The CLI tests run the real executable.
 add_dependencies(app_test_cli ava)

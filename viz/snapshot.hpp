@@ -1,0 +1,90 @@
+// The agent's field-of-view snapshot (seed 4.2.5, Fig. 4.4), rendered
+// headless with OSMesa: colour under fixed lighting, an object-id buffer and
+// depth, so that pixel to object and pixel to 3D point are exact.
+//
+// Lighting (fixed, so a scene gives the same pixels every time on llvmpipe):
+// ambient 0.5 plus one directional light of 0.5 from the world direction
+// (0.3, -0.4, 1.0) normalised, no specular; colour = figure colour x light.
+// Background: the scenario's sky colour above the horizon, ground colour below
+// (an unlit ground plane under everything, in the colour pass only).
+// With at most 255 figures one pass gives colour and ids (the id in alpha,
+// which lighting leaves as the material's); with more, a second flat pass
+// draws the ids in RGB.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "sim/scenario.hpp"
+#include "sim/state.hpp"
+#include "viz/scene_mesh.hpp"
+
+namespace ava::viz {
+
+struct OsmesaGl;
+
+/// A pinhole camera at the cyclopean eye looking along the line of sight,
+/// world z up.
+struct Camera {
+  Vec3 eye = Vec3::Zero();
+  Vec3 forward = Vec3::UnitY();  ///< unit
+  double h_fov_deg = 120.0;      ///< (0, 170]
+  int width = 1000, height = 400;
+  double near_m = 0.05, far_m = 1000.0;
+
+  double v_fov_deg() const;  ///< from the aspect ratio
+  /// Unit world direction through the centre of pixel (x, y); y = 0 is the top row.
+  Vec3 ray(double x, double y) const;
+  /// Pixel position of a world point (x right, y down); false when behind the eye.
+  bool project(const Vec3& p, double& x, double& y) const;
+  void basis(Vec3& right, Vec3& up) const;
+};
+
+/// What a render produced. Rows top to bottom.
+struct Snapshot {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;  ///< colour, 4 bytes a pixel
+  std::vector<std::int32_t> id;    ///< figure index per pixel, -1 background
+  std::vector<float> depth;        ///< window depth [0, 1] per pixel (1: background), top row first; empty unless asked for
+  Camera camera;
+  int figures_drawn = 0;
+
+  std::int32_t id_at(int x, int y) const { return id[static_cast<std::size_t>(y) * width + x]; }
+  /// Distance along the pixel's ray for a window depth, m (+inf: background).
+  double distance(int x, int y, double window_depth) const;
+  /// From the full depth buffer (render with full_depth).
+  Vec3 point_at(int x, int y) const;
+};
+
+class SnapshotRenderer {
+ public:
+  /// Builds the meshes once. Throws std::runtime_error if OSMesa is missing or
+  /// a context cannot be made, MeshError for unreadable meshes.
+  SnapshotRenderer(const Scenario& sc, int width, int height);
+  ~SnapshotRenderer();
+  SnapshotRenderer(const SnapshotRenderer&) = delete;
+  SnapshotRenderer& operator=(const SnapshotRenderer&) = delete;
+
+  /// Renders every figure (but `skip`, the agent's own body) at its place this
+  /// frame into `out`, reusing its buffers.
+  /// With `full_depth` the whole depth buffer is copied into the snapshot;
+  /// without it, point_at() below reads single pixels from GL.
+  void render(const Scenario& sc, const SimState& st, const Camera& cam, int skip, Snapshot& out,
+              bool full_depth = false);
+  /// The 3D point seen at pixel (x, y) of the last render.
+  Vec3 point_at(const Snapshot& snap, int x, int y) const;
+
+  const std::vector<TriMesh>& meshes() const { return meshes_; }
+
+ private:
+  enum class Pass { ColourAndAlphaId, Colour, Id };
+  void draw(const Scenario& sc, const SimState& st, const Camera& cam, int skip, Pass pass, Snapshot& out);
+  std::shared_ptr<const OsmesaGl> gl_;
+  void* ctx_ = nullptr;
+  int width_, height_;
+  std::vector<TriMesh> meshes_;
+  std::vector<std::uint8_t> id_buf_;  ///< the id pass draws here (the colour pass into the snapshot)
+  std::vector<float> depth_rows_;     ///< depth as GL reads it, bottom row first (full_depth only)
+};
+
+}  // namespace ava::viz
