@@ -14,9 +14,12 @@ case "${1:-}" in
   *) echo "usage: scripts/setup.sh [--test]" >&2; exit 2 ;;
 esac
 
-# Debian packages the build and the tests need.
+# Debian packages the build and the tests need: the core (sim/), the
+# field-of-view renderer (viz/: VTK for the meshes, OSMesa, GLM, OpenImageIO),
+# and OpenCV's saliency for the comparison benchmark only (never linked into ava).
 packages=(build-essential cmake pkg-config libeigen3-dev libyaml-cpp-dev libgtest-dev libgmock-dev
-          libbenchmark-dev)
+          libbenchmark-dev libvtk9-dev libosmesa6-dev libglm-dev libopenimageio-dev libopencv-dev
+          libopencv-contrib-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -9,7 +9,8 @@ function(ava_add_tests layer libs)
     target_link_libraries(${target} PRIVATE ${libs} GTest::gtest_main)
     target_compile_definitions(${target} PRIVATE
       AVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" AVA_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "DISPLAY=")
+    # No display: everything must run headless (the variable is removed, not emptied).
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT_MODIFICATION "DISPLAY=unset:")
   endforeach()
 endfunction()
 ava_add_tests(sim ava_sim)

@@ -6,6 +6,11 @@
 #include "sim/color.hpp"
 
 namespace ava::viz {
+namespace {
+/// Conspicuity below a just-noticeable colour difference is not a location to
+/// look at: ~2.3 Delta E (Mahy, Van Eycken and Oosterlinck 1994; Sharma 2003).
+constexpr float kJustNoticeable = 2.3f;
+}  // namespace
 
 ContrastSettings ContrastSettings::from(const Settings& s) {
   ContrastSettings c;
@@ -155,7 +160,7 @@ int ContrastPass::pick(const std::int32_t* id, const ContrastSettings& s, std::s
   cells_.reserve(static_cast<std::size_t>(tw) * th);
   for (int ty = 0; ty < th; ++ty) {
     for (int tx = 0; tx < tw; ++tx) {
-      Pick best{-1, -1, 0.0f};
+      Pick best{-1, -1, kJustNoticeable};
       for (int y = ty * cs; y < std::min(gh_, (ty + 1) * cs); ++y) {
         for (int x = tx * cs; x < std::min(gw_, (tx + 1) * cs); ++x) {
           const float v = map_[static_cast<std::size_t>(y) * gw_ + x];

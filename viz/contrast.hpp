@@ -39,7 +39,8 @@ class ContrastPass {
 
   /// Up to out.size() most conspicuous locations, best first, at least
   /// spread_px apart, only where `id` (width x height, top row first) names a
-  /// figure (>= 0). Picks are snapshot pixels. Returns how many.
+  /// figure (>= 0) and the contrast is at least just noticeable (2.3). Picks
+  /// are snapshot pixels. Returns how many (0 for a uniform view).
   int pick(const std::int32_t* id, const ContrastSettings& s, std::span<Pick> out);
 
   /// Conspicuity per grid cell (grid_width x grid_height).

@@ -1,0 +1,278 @@
+// The offscreen field-of-view snapshot and the contrast pass (issue 3): what
+// spontaneous looking sees and picks, checked on constructed scenes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "sim/loader.hpp"
+#include "sim/output.hpp"
+#include "sim/run.hpp"
+#include "sim/world.hpp"
+#include "viz/contrast.hpp"
+#include "viz/osmesa_fov.hpp"
+#include "viz/scene_mesh.hpp"
+#include "viz/snapshot.hpp"
+
+using namespace ava;
+using namespace ava::viz;
+
+namespace {
+
+Scenario load(const std::string& yaml) { return load_scenario_text(yaml, "test.yaml"); }
+
+/// An idle agent at the origin facing +y on a grey floor, with `figures`.
+std::string scene(const std::string& figures, const std::string& settings = "") {
+  const std::string duration = settings.find("duration:") == std::string::npos ? "  duration: 6\n" : "";
+  return "ava: 1\nsettings:\n  frame_rate: 30\n" + duration + settings +
+         "world:\n  figures:\n"
+         "    - {name: floor, shape: plane, size: [200, 200], position: [0, 0, 0], color: [0.5, 0.5, 0.5]}\n" +
+         figures + "agents:\n  - {name: al, position: [0, 0], heading: 0, seed: 1}\nrequests: []\n";
+}
+
+const char* kDullBoxes =
+    "    - {name: dull1, shape: box, size: [1, 1, 1.5], position: [-3, 10, 0], color: [0.46, 0.46, 0.46]}\n"
+    "    - {name: dull2, shape: box, size: [1, 1, 1.5], position: [0, 12, 0], color: [0.52, 0.52, 0.52]}\n"
+    "    - {name: dull3, shape: box, size: [1, 1, 1.5], position: [3, 10, 0], color: [0.48, 0.48, 0.48]}\n";
+
+std::string red_box_at(double x, double y) {
+  return "    - {name: red, shape: box, size: [0.8, 0.8, 1.2], position: [" + std::to_string(x) + ", " +
+         std::to_string(y) + ", 0], color: [0.95, 0.05, 0.05]}\n";
+}
+
+struct SpontaneousGlance {
+  std::string target;
+  Vec3 point;
+  std::int64_t start;
+};
+
+std::vector<SpontaneousGlance> glances(const Scenario& sc, long long* renders = nullptr,
+                                       std::vector<long long>* nothing = nullptr) {
+  OsmesaFieldOfView fov(sc);
+  std::vector<SpontaneousGlance> out;
+  long long nothing_new = 0;
+  run_scenario(sc, 1, &fov, [&](const SimState&, const FrameLog& log) {
+    for (const auto& f : log.fixations)
+      if (f.entry.level == Level::Spontaneous)
+        out.push_back({target_name(sc, f.entry, f.landed, f.point), f.point, f.start_frame});
+    for (const auto& a : log.agents) nothing_new += a.nothing_new;
+  });
+  if (renders) *renders = fov.renders();
+  if (nothing) nothing->push_back(nothing_new);
+  return out;
+}
+
+}  // namespace
+
+TEST(SpontaneousLooking, GoesToTheOneStronglyContrastingObjectAndFollowsItWhenMoved) {
+  for (const auto& [x, y] : {std::pair{2.0, 9.0}, std::pair{-5.0, 9.0}}) {
+    const Scenario sc = load(scene(std::string(kDullBoxes) + red_box_at(x, y)));
+    const auto g = glances(sc);
+    ASSERT_FALSE(g.empty());
+    EXPECT_EQ(g.front().target, "red") << "red box at " << x << ", " << y;
+    // The point lies on the red box (within its half-diagonal).
+    EXPECT_LT(std::hypot(g.front().point.x() - x, g.front().point.y() - y), 0.6) << x << ", " << y;
+    EXPECT_EQ(g.front().point.z() > 0.0 && g.front().point.z() < 1.25, true);
+  }
+}
+
+TEST(ContrastPass, LuvAndRgbDisagreeWhereThePerceptionDoes) {
+  // Mid grey (128), a square 77 levels redder and one 71 levels greener: RGB
+  // finds the red one further from grey (30.2 against 27.8), L*u*v* the green
+  // one (Delta E 60.4 against 54.1): perceptually the green step is larger.
+  const int w = 200, h = 100;
+  std::vector<std::uint8_t> rgba(4 * w * h);
+  std::vector<std::int32_t> id(w * h, -1);
+  auto fill = [&](int x0, int y0, int s, std::uint8_t r, std::uint8_t g, std::uint8_t b, int fid) {
+    for (int y = y0; y < std::min(h, y0 + s); ++y)
+      for (int x = x0; x < std::min(w, x0 + s); ++x) {
+        std::uint8_t* p = &rgba[4 * (y * w + x)];
+        p[0] = r;
+        p[1] = g;
+        p[2] = b;
+        p[3] = 255;
+        id[y * w + x] = fid;
+      }
+  };
+  fill(0, 0, w, 128, 128, 128, -1);
+  std::fill(id.begin(), id.end(), 0);                 // the grey is a figure too (a wall)
+  fill(30, 30, 30, 128 + 77, 128, 128, 1);            // red +77
+  fill(130, 30, 30, 128, 128 + 71, 128, 2);           // green +0.28
+  ContrastPass pass(w, h);
+  Pick best[1];
+  ContrastSettings s;
+  s.spread_px = 20;
+  s.space = ColorSpace::Rgb;
+  pass.compute(rgba.data(), s);
+  ASSERT_EQ(pass.pick(id.data(), s, best), 1);
+  EXPECT_LT(best[0].x, 100) << "RGB: the red square";
+  s.space = ColorSpace::Luv;
+  pass.compute(rgba.data(), s);
+  ASSERT_EQ(pass.pick(id.data(), s, best), 1);
+  EXPECT_GT(best[0].x, 100) << "L*u*v*: the green square";
+}
+
+TEST(ContrastPass, PicksAreSpreadApart) {
+  const int w = 300, h = 100;
+  std::vector<std::uint8_t> rgba(4 * w * h, 128);
+  std::vector<std::int32_t> id(w * h, 0);
+  for (int x = 0; x < w; x += 7)  // a fence of thin dark posts: many maxima
+    for (int y = 20; y < 80; ++y) rgba[4 * (y * w + x)] = rgba[4 * (y * w + x) + 1] = rgba[4 * (y * w + x) + 2] = 0;
+  ContrastPass pass(w, h);
+  ContrastSettings s;
+  s.spread_px = 40;
+  pass.compute(rgba.data(), s);
+  Pick p[10];
+  const int n = pass.pick(id.data(), s, p);
+  ASSERT_GE(n, 4);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) EXPECT_GE(std::hypot(p[i].x - p[j].x, p[i].y - p[j].y), 40.0);
+}
+
+TEST(Snapshot, IdBufferNamesTheRightObjectAtItsEdges) {
+  const Scenario sc = load(scene("    - {name: crate, shape: box, size: [2, 2, 2], position: [0, 8, 0], color: [0.2, 0.4, 0.9]}\n"));
+  SimState st = make_state(sc, 1);
+  SnapshotRenderer r(sc, 400, 200);
+  Camera cam;
+  cam.eye = Vec3(0, 0, 1);
+  cam.forward = Vec3(0, 1, 0);
+  cam.width = 400;
+  cam.height = 200;
+  cam.h_fov_deg = 60;
+  Snapshot snap;
+  r.render(sc, st, cam, sc.agents[0].figure, snap, true);
+  const int crate = sc.find_figure("crate").value(), floor = sc.find_figure("floor").value();
+  // The crate's front face spans x in [-1, 1] at y = 7, z in [0, 2].
+  double xl, xr, yc, ytop, dummy;
+  ASSERT_TRUE(cam.project(Vec3(-1, 7, 1), xl, yc));
+  ASSERT_TRUE(cam.project(Vec3(1, 7, 1), xr, dummy));
+  ASSERT_TRUE(cam.project(Vec3(0, 7, 2), dummy, ytop));
+  const int row = static_cast<int>(std::lround(yc));
+  EXPECT_EQ(snap.id_at(static_cast<int>(std::ceil(xl)) + 1, row), crate);
+  EXPECT_EQ(snap.id_at(static_cast<int>(std::floor(xr)) - 1, row), crate);
+  EXPECT_NE(snap.id_at(static_cast<int>(std::floor(xl)) - 1, row), crate);
+  EXPECT_NE(snap.id_at(static_cast<int>(std::ceil(xr)) + 1, row), crate);
+  const int col = 200;
+  EXPECT_EQ(snap.id_at(col, static_cast<int>(std::ceil(ytop)) + 1), crate);
+  EXPECT_EQ(snap.id_at(col, static_cast<int>(std::floor(ytop)) - 1), -1);  // sky above the crate
+  EXPECT_EQ(snap.id_at(col, 199), floor);                                  // floor at the bottom
+}
+
+TEST(Snapshot, ARayFromAPixelLandsOnTheSurfaceItShows) {
+  const Scenario sc = load(scene("    - {name: crate, shape: box, size: [2, 2, 2], position: [0.5, 8, 0], color: [0.2, 0.4, 0.9]}\n"));
+  SimState st = make_state(sc, 1);
+  SnapshotRenderer r(sc, 400, 200);
+  Camera cam;
+  cam.eye = Vec3(0, 0, 1.2);
+  cam.forward = Vec3(0.05, 1, -0.05).normalized();
+  cam.width = 400;
+  cam.height = 200;
+  Snapshot snap;
+  r.render(sc, st, cam, sc.agents[0].figure, snap, true);
+  // Pixels on the front face (y = 7) and on the floor: the depth buffer gives
+  // the 3D point to within 5 mm.
+  for (const Vec3& truth : {Vec3(0.3, 7, 0.9), Vec3(1.2, 7, 1.6), Vec3(-2, 4, 0)}) {
+    double x, y;
+    ASSERT_TRUE(cam.project(truth, x, y));
+    const int px = static_cast<int>(std::floor(x + 0.5)), py = static_cast<int>(std::floor(y + 0.5));
+    const Vec3 seen = snap.point_at(px, py);
+    // The pixel centre is up to half a pixel off the projected point: compare on the surface's plane.
+    if (truth.z() == 0) {
+      EXPECT_NEAR(seen.z(), 0.0, 0.005);
+    } else {
+      EXPECT_NEAR(seen.y(), 7.0, 0.005);
+    }
+    EXPECT_NEAR((seen - truth).norm(), 0.0, 0.06) << truth.transpose();
+    EXPECT_NEAR((r.point_at(snap, px, py) - seen).norm(), 0.0, 1e-6);  // single-pixel read agrees
+  }
+}
+
+TEST(SpontaneousLooking, InhibitionOfReturnKeepsALocationFromBeingChosenTwiceInItsWindow) {
+  const Scenario sc = load(scene(std::string(kDullBoxes) + red_box_at(2, 9) +
+                                 "    - {name: yellow, shape: sphere, radius: 0.4, position: [-2, 8, 0.4], color: [1, 0.9, 0]}\n",
+                                 "  duration: 10\n"));
+  const auto g = glances(sc);
+  ASSERT_GE(g.size(), 6u);
+  const double window_frames = sc.settings.model.inhibition_of_return_s * 30;
+  const Vec3 eye(0, 0, sc.agents[0].eye_height_m);
+  for (std::size_t i = 0; i < g.size(); ++i)
+    for (std::size_t j = i + 1; j < g.size(); ++j) {
+      if (angle_between_deg(g[i].point - eye, g[j].point - eye) >= 2 * sc.settings.model.foveal_refresh_deg) continue;
+      EXPECT_GE(g[j].start - g[i].start, window_frames) << "the same place at frames " << g[i].start << " and " << g[j].start;
+    }
+}
+
+TEST(SpontaneousLooking, ABlankWallGivesNothingNewAndSaysSo) {
+  // Nose to a uniform wall: no contrast anywhere in the snapshot.
+  const Scenario sc = load("ava: 1\nsettings:\n  frame_rate: 30\n  duration: 3\nworld:\n  figures:\n"
+                           "    - {name: wall, shape: box, size: [40, 0.2, 20], position: [0, 0.6, -5], color: [0.6, 0.6, 0.6]}\n"
+                           "agents:\n  - {name: al, position: [0, 0], heading: 0, seed: 1}\nrequests: []\n");
+  long long renders = 0;
+  std::vector<long long> nothing;
+  const auto g = glances(sc, &renders, &nothing);
+  EXPECT_TRUE(g.empty());
+  ASSERT_EQ(nothing.size(), 1u);
+  EXPECT_GT(nothing[0], 80);  // most of the 90 frames say "nothing new in view"
+  EXPECT_LE(renders, 2);      // and the unchanged view is not rendered again
+}
+
+TEST(SpontaneousLooking, AnIdleAgentDoesNotRenderEveryFrame) {
+  const Scenario sc = load(scene(std::string(kDullBoxes) + red_box_at(2, 9)));
+  long long renders = 0;
+  const auto g = glances(sc, &renders);
+  EXPECT_GT(renders, 0);
+  EXPECT_LE(renders, static_cast<long long>(g.size()) + 2);  // one per new eye position, not one per frame
+  EXPECT_LT(renders, 180 / 4);
+}
+
+TEST(SceneMesh, MeshFilesAreReadWithVtkAndPlacedLikeEveryFigure) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("ava_mesh_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  {
+    std::ofstream o(dir / "cube.obj");
+    o << "v 10 10 5\nv 12 10 5\nv 12 12 5\nv 10 12 5\nv 10 10 7\nv 12 10 7\nv 12 12 7\nv 10 12 7\n"
+         "f 1 2 3 4\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+  }
+  const Scenario sc = load_scenario_text(
+      "ava: 1\nworld:\n  figures:\n    - {name: part, shape: mesh, mesh: " + (dir / "cube.obj").string() +
+          ", position: [1, 2, 0]}\nagents:\n  - {name: al, position: [0, -3]}\nrequests: []\n",
+      (dir / "s.yaml").string());
+  const TriMesh m = build_mesh(sc.figures[0]);
+  EXPECT_EQ(m.triangles(), 12u);  // six quads split in two
+  float lo[3] = {1e9f, 1e9f, 1e9f}, hi[3] = {-1e9f, -1e9f, -1e9f};
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], m.positions[i]);
+    hi[i % 3] = std::max(hi[i % 3], m.positions[i]);
+  }
+  // Origin at the centre of the base, as every figure: x, y in [-1, 1], z in [0, 2].
+  EXPECT_FLOAT_EQ(lo[0], -1);
+  EXPECT_FLOAT_EQ(hi[0], 1);
+  EXPECT_FLOAT_EQ(lo[2], 0);
+  EXPECT_FLOAT_EQ(hi[2], 2);
+  fs::remove_all(dir);
+}
+
+TEST(Headless, NoDisplayIsNeeded) {
+  EXPECT_EQ(std::getenv("DISPLAY"), nullptr);
+  const Scenario sc = load(scene(red_box_at(0, 8)));
+  SimState st = make_state(sc, 1);
+  SnapshotRenderer r(sc, 100, 40);
+  Camera cam;
+  cam.eye = Vec3(0, 0, 1);
+  cam.width = 100;
+  cam.height = 40;
+  Snapshot snap;
+  r.render(sc, st, cam, sc.agents[0].figure, snap);
+  // Not a black image: sky, floor and the red box are all there.
+  int red = 0, sky = 0;
+  for (int i = 0; i < 100 * 40; ++i) {
+    const std::uint8_t* p = &snap.rgba[4 * i];
+    red += p[0] > 150 && p[1] < 60;
+    sky += snap.id[i] < 0 && p[2] > 150;
+  }
+  EXPECT_GT(red, 10);
+  EXPECT_GT(sky, 100);
+}
