@@ -185,7 +185,9 @@ void land(const Scenario& sc, SimState& st, int agent) {
   a.fixation_point = entry_point(sc, st, a.current);
   a.fixation_he = a.he;
   a.fixation_landed = entry_figure(sc, a.current);
-  if (a.current.kind == TargetKind::Point) {
+  // A point whose figure is known (the snapshot's id buffer, a search ray)
+  // keeps it; others are found by casting the line of sight.
+  if (a.current.kind == TargetKind::Point && a.current.index < 0) {
     const Vec3 eye = cyclopean_eye(a.body, a.he);
     const Vec3 d = a.fixation_point - eye;
     const double n = d.norm();

@@ -25,8 +25,8 @@
 namespace ava::viz {
 namespace {
 
-constexpr int kRoundResolution = 24;  ///< facets around a sphere or cylinder
-constexpr int kPoleResolution = 16;   ///< sphere facets from pole to pole
+constexpr int kRoundResolution = 12;  ///< facets around a sphere or cylinder (llvmpipe pays per triangle)
+constexpr int kPoleResolution = 8;    ///< sphere facets from pole to pole
 
 vtkSmartPointer<vtkPolyData> transformed(vtkPolyData* in, vtkTransform* t) {
   vtkNew<vtkTransformPolyDataFilter> f;

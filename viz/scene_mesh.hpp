@@ -24,7 +24,7 @@ class MeshError : public std::runtime_error {
 };
 
 /// Meshes for every figure of the scenario, in figure order. Sphere and
-/// cylinder resolution: 24 around, 16 from pole to pole. Throws MeshError if a
+/// cylinder resolution: 12 around, 8 from pole to pole (llvmpipe pays per triangle). Throws MeshError if a
 /// mesh file cannot be read as triangles.
 std::vector<TriMesh> build_scene_meshes(const Scenario& sc);
 

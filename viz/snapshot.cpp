@@ -144,20 +144,7 @@ void SnapshotRenderer::draw(const Scenario& sc, const SimState& st, const Camera
     gl.ColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
   }
   gl.EnableClientState(GL_VERTEX_ARRAY);
-  if (!ids) {
-    // The ground below the horizon: unlit, under every figure.
-    gl.Disable(GL_LIGHTING);
-    const Color& g = sc.settings.ground;
-    gl.Color4f(static_cast<float>(g.r), static_cast<float>(g.g), static_cast<float>(g.b), 0);
-    const float e = static_cast<float>(0.5 * cam.far_m);
-    const float cx = static_cast<float>(cam.eye.x()), cy = static_cast<float>(cam.eye.y());
-    const float quad[12] = {cx - e, cy - e, -0.02f, cx + e, cy - e, -0.02f, cx + e, cy + e, -0.02f, cx - e, cy + e, -0.02f};
-    const std::uint32_t tris[6] = {0, 1, 2, 0, 2, 3};
-    gl.VertexPointer(3, GL_FLOAT, 0, quad);
-    gl.DrawElements(GL_TRIANGLES, 6, GL_UNSIGNED_INT, tris);
-    gl.Enable(GL_LIGHTING);
-    gl.EnableClientState(GL_NORMAL_ARRAY);
-  }
+  if (!ids) gl.EnableClientState(GL_NORMAL_ARRAY);
   int drawn = 0;
   for (std::size_t i = 0; i < sc.figures.size(); ++i) {
     if (static_cast<int>(i) == skip) continue;
@@ -199,20 +186,43 @@ void SnapshotRenderer::render(const Scenario& sc, const SimState& st, const Came
   out.camera = cam;
   out.rgba.resize(id_buf_.size());
   out.id.resize(depth_rows_.size());
-  if (sc.figures.size() <= 255) {
+  const bool alpha_ids = sc.figures.size() <= 255;
+  if (alpha_ids) {
     draw(sc, st, cam, skip, Pass::ColourAndAlphaId, out);
-    for (std::size_t i = 0; i < out.id.size(); ++i) {
-      std::uint8_t& a = out.rgba[4 * i + 3];
-      out.id[i] = static_cast<std::int32_t>(a) - 1;
-      a = 255;
-    }
   } else {
     draw(sc, st, cam, skip, Pass::Colour, out);
     draw(sc, st, cam, skip, Pass::Id, out);
-    for (std::size_t i = 0; i < out.id.size(); ++i) {
-      const std::uint8_t* c = &id_buf_[4 * i];
-      out.id[i] = static_cast<std::int32_t>(c[0] | (c[1] << 8) | (c[2] << 16)) - 1;
-      out.rgba[4 * i + 3] = 255;
+  }
+  // Ids out of alpha (or the id pass), and the background below the horizon in
+  // the ground colour. With the camera's up in the vertical plane, a row is
+  // wholly above or below the horizon: dir.z = forward.z + py * up.z.
+  Vec3 right, up;
+  cam.basis(right, up);
+  const double tv = tan_half(cam.v_fov_deg());
+  const Color& g = sc.settings.ground;
+  const std::uint8_t ground[3] = {static_cast<std::uint8_t>(std::lround(255 * g.r)),
+                                  static_cast<std::uint8_t>(std::lround(255 * g.g)),
+                                  static_cast<std::uint8_t>(std::lround(255 * g.b))};
+  for (int y = 0; y < height_; ++y) {
+    const double py = (1.0 - 2.0 * (y + 0.5) / height_) * tv;
+    const bool below = cam.forward.z() + py * up.z() < 0.0;
+    for (int x = 0; x < width_; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * width_ + x;
+      std::uint8_t* p = &out.rgba[4 * i];
+      std::int32_t id;
+      if (alpha_ids) {
+        id = static_cast<std::int32_t>(p[3]) - 1;
+      } else {
+        const std::uint8_t* c = &id_buf_[4 * i];
+        id = static_cast<std::int32_t>(c[0] | (c[1] << 8) | (c[2] << 16)) - 1;
+      }
+      out.id[i] = id;
+      if (id < 0 && below) {
+        p[0] = ground[0];
+        p[1] = ground[1];
+        p[2] = ground[2];
+      }
+      p[3] = 255;
     }
   }
   if (!full_depth) {

@@ -6,7 +6,7 @@
 // ambient 0.5 plus one directional light of 0.5 from the world direction
 // (0.3, -0.4, 1.0) normalised, no specular; colour = figure colour x light.
 // Background: the scenario's sky colour above the horizon, ground colour below
-// (an unlit ground plane under everything, in the colour pass only).
+// (filled in where no figure was drawn).
 // With at most 255 figures one pass gives colour and ids (the id in alpha,
 // which lighting leaves as the material's); with more, a second flat pass
 // draws the ids in RGB.
