@@ -64,6 +64,7 @@ std::shared_ptr<const OsmesaGl> OsmesaGl::load() {
       sym(gl->Finish, "glFinish");
       sym(gl->GetError, "glGetError");
       sym(gl->Hint, "glHint");
+      sym(gl->Scissor, "glScissor");
     } catch (const std::exception& e) {
       error = e.what();
       return;

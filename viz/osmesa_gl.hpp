@@ -44,6 +44,7 @@ struct OsmesaGl {
   void (*Finish)() = nullptr;
   GLenum (*GetError)() = nullptr;
   void (*Hint)(GLenum, GLenum) = nullptr;
+  void (*Scissor)(GLint, GLint, GLsizei, GLsizei) = nullptr;
 
   /// Loads libOSMesa and every entry point; throws std::runtime_error naming
   /// the package to install when the library is missing.

@@ -29,7 +29,10 @@ void write_png(const std::string& path, int width, int height, int channels, con
 void write_snapshot_pngs(const std::string& stem, const Snapshot& snap, const ContrastPass& contrast,
                          std::span<const Pick> picks) {
   const int w = snap.width, h = snap.height;
-  write_png(stem + "_view.png", w, h, 4, snap.rgba.data());
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(w) * h * 3);  // alpha holds ids, not colour
+  for (std::size_t i = 0; i < rgb.size() / 3; ++i)
+    for (int c = 0; c < 3; ++c) rgb[3 * i + c] = snap.rgba[4 * i + c];
+  write_png(stem + "_view.png", w, h, 3, rgb.data());
   const auto& map = contrast.map();
   const float top = std::max(1e-6f, *std::max_element(map.begin(), map.end()));
   // Shown at the snapshot's size: each grid cell fills its block of pixels.
@@ -44,7 +47,7 @@ void write_snapshot_pngs(const std::string& stem, const Snapshot& snap, const Co
     }
   }
   write_png(stem + "_conspicuity.png", w, h, 1, grey.data());
-  std::vector<std::uint8_t> marked = snap.rgba;
+  std::vector<std::uint8_t> marked = rgb;
   for (std::size_t k = 0; k < picks.size(); ++k) {
     const std::uint8_t c[3] = {255, static_cast<std::uint8_t>(k ? 255 : 0), static_cast<std::uint8_t>(k ? 255 : 0)};
     for (int a = 0; a < 360; ++a) {  // a ring of radius 8 and 9 px
@@ -52,14 +55,14 @@ void write_snapshot_pngs(const std::string& stem, const Snapshot& snap, const Co
         const int x = picks[k].x + static_cast<int>(std::lround(r * std::cos(a * 0.0174533)));
         const int y = picks[k].y + static_cast<int>(std::lround(r * std::sin(a * 0.0174533)));
         if (x < 0 || y < 0 || x >= w || y >= h) continue;
-        std::uint8_t* p = &marked[4 * (static_cast<std::size_t>(y) * w + x)];
+        std::uint8_t* p = &marked[3 * (static_cast<std::size_t>(y) * w + x)];
         p[0] = c[0];
         p[1] = c[1];
         p[2] = c[2];
       }
     }
   }
-  write_png(stem + "_points.png", w, h, 4, marked.data());
+  write_png(stem + "_points.png", w, h, 3, marked.data());
 }
 
 std::vector<std::uint8_t> read_png_rgba(const std::string& path, int& width, int& height) {

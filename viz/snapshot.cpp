@@ -108,6 +108,27 @@ void SnapshotRenderer::draw(const Scenario& sc, const SimState& st, const Camera
   if (ids) gl.ClearColor(0, 0, 0, 1);
   else gl.ClearColor(static_cast<float>(sky.r), static_cast<float>(sky.g), static_cast<float>(sky.b), 0);
   gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (!ids) {
+    // The ground colour below the horizon: with the camera's up in the
+    // vertical plane a row is wholly above or below it (dir.z = forward.z +
+    // py * up.z), so a scissored clear of the rows below does it.
+    Vec3 r, u;
+    cam.basis(r, u);
+    const double tv = tan_half(cam.v_fov_deg());
+    int below = 0;  // rows from the bottom (GL counts upward)
+    for (int gy = 0; gy < height_; ++gy) {
+      const double py = (2.0 * (gy + 0.5) / height_ - 1.0) * tv;
+      if (cam.forward.z() + py * u.z() < 0.0) below = gy + 1;
+    }
+    if (below > 0) {
+      const Color& g = sc.settings.ground;
+      gl.Enable(GL_SCISSOR_TEST);
+      gl.Scissor(0, 0, width_, below);
+      gl.ClearColor(static_cast<float>(g.r), static_cast<float>(g.g), static_cast<float>(g.b), 0);
+      gl.Clear(GL_COLOR_BUFFER_BIT);
+      gl.Disable(GL_SCISSOR_TEST);
+    }
+  }
 
   const glm::mat4 proj = glm::perspective(static_cast<float>(cam.v_fov_deg() * kRadPerDeg),
                                           static_cast<float>(width_) / static_cast<float>(height_),
@@ -193,36 +214,15 @@ void SnapshotRenderer::render(const Scenario& sc, const SimState& st, const Came
     draw(sc, st, cam, skip, Pass::Colour, out);
     draw(sc, st, cam, skip, Pass::Id, out);
   }
-  // Ids out of alpha (or the id pass), and the background below the horizon in
-  // the ground colour. With the camera's up in the vertical plane, a row is
-  // wholly above or below the horizon: dir.z = forward.z + py * up.z.
-  Vec3 right, up;
-  cam.basis(right, up);
-  const double tv = tan_half(cam.v_fov_deg());
-  const Color& g = sc.settings.ground;
-  const std::uint8_t ground[3] = {static_cast<std::uint8_t>(std::lround(255 * g.r)),
-                                  static_cast<std::uint8_t>(std::lround(255 * g.g)),
-                                  static_cast<std::uint8_t>(std::lround(255 * g.b))};
-  for (int y = 0; y < height_; ++y) {
-    const double py = (1.0 - 2.0 * (y + 0.5) / height_) * tv;
-    const bool below = cam.forward.z() + py * up.z() < 0.0;
-    for (int x = 0; x < width_; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * width_ + x;
-      std::uint8_t* p = &out.rgba[4 * i];
-      std::int32_t id;
-      if (alpha_ids) {
-        id = static_cast<std::int32_t>(p[3]) - 1;
-      } else {
-        const std::uint8_t* c = &id_buf_[4 * i];
-        id = static_cast<std::int32_t>(c[0] | (c[1] << 8) | (c[2] << 16)) - 1;
-      }
-      out.id[i] = id;
-      if (id < 0 && below) {
-        p[0] = ground[0];
-        p[1] = ground[1];
-        p[2] = ground[2];
-      }
-      p[3] = 255;
+  // Ids out of alpha (or the id pass); alpha is left as it is (PNGs are written as RGB).
+  if (alpha_ids) {
+    const std::uint8_t* p = out.rgba.data();
+    std::int32_t* id = out.id.data();
+    for (std::size_t i = 0, n = out.id.size(); i < n; ++i) id[i] = static_cast<std::int32_t>(p[4 * i + 3]) - 1;
+  } else {
+    for (std::size_t i = 0; i < out.id.size(); ++i) {
+      const std::uint8_t* c = &id_buf_[4 * i];
+      out.id[i] = static_cast<std::int32_t>(c[0] | (c[1] << 8) | (c[2] << 16)) - 1;
     }
   }
   if (!full_depth) {

@@ -5,8 +5,7 @@
 // Lighting (fixed, so a scene gives the same pixels every time on llvmpipe):
 // ambient 0.5 plus one directional light of 0.5 from the world direction
 // (0.3, -0.4, 1.0) normalised, no specular; colour = figure colour x light.
-// Background: the scenario's sky colour above the horizon, ground colour below
-// (filled in where no figure was drawn).
+// Background: the scenario's sky colour above the horizon, ground colour below.
 // With at most 255 figures one pass gives colour and ids (the id in alpha,
 // which lighting leaves as the material's); with more, a second flat pass
 // draws the ids in RGB.
@@ -43,7 +42,7 @@ struct Camera {
 /// What a render produced. Rows top to bottom.
 struct Snapshot {
   int width = 0, height = 0;
-  std::vector<std::uint8_t> rgba;  ///< colour, 4 bytes a pixel
+  std::vector<std::uint8_t> rgba;  ///< colour, 4 bytes a pixel; alpha is not colour (it may hold ids)
   std::vector<std::int32_t> id;    ///< figure index per pixel, -1 background
   std::vector<float> depth;        ///< window depth [0, 1] per pixel (1: background), top row first; empty unless asked for
   Camera camera;
