@@ -131,3 +131,15 @@ requests:
     limit_threshold: 30
     first_post: 10
     mode: parallel
+
+# Areas of interest for the statistics (issue 4): every figure and site is one
+# already; groups add to them.
+aois:
+  road_scene: [road.right, road.left, car]
+# The car within 5 m while Stanley is on the road must be looked at within 1 s.
+critical_events:
+  - name: car_close
+    agent: stanley
+    when: 'distance(car, stanley) < 5 and inside(stanley, road)'
+    look_at: car
+    deadline: 1.0

@@ -239,4 +239,22 @@ bool segment_hits_polygon(std::span<const Vec2> polygon, const Vec2& a, const Ve
   return false;
 }
 
+double ground_distance(const PlacedShape& s, const Vec2& p) {
+  const double c = std::cos(rad(-s.yaw_deg)), sn = std::sin(rad(-s.yaw_deg));
+  const Vec2 d = p - Vec2(s.position.x(), s.position.y());
+  const Vec2 l(c * d.x() - sn * d.y(), sn * d.x() + c * d.y());
+  switch (s.shape) {
+    case Shape::Sphere:
+    case Shape::Cylinder:
+      return std::max(0.0, l.norm() - s.size.x());
+    case Shape::Box:
+    case Shape::Plane:
+    case Shape::Mesh:
+      break;
+  }
+  const double dx = std::max(0.0, std::abs(l.x()) - s.size.x() / 2);
+  const double dy = std::max(0.0, std::abs(l.y()) - s.size.y() / 2);
+  return std::hypot(dx, dy);
+}
+
 }  // namespace ava

@@ -39,6 +39,11 @@ std::optional<double> ray_hit(const PlacedShape& s, const Vec3& o, const Vec3& d
 /// spheres and cylinders as 16-gons.
 std::vector<Vec2> footprint(const PlacedShape& s);
 
+/// Distance on the ground from p to the shape's footprint (0 inside): the
+/// rectangle of a box, plane or mesh in its own frame, the disc of a sphere or
+/// cylinder. Allocates nothing (per-frame use).
+double ground_distance(const PlacedShape& s, const Vec2& p);
+
 /// Is a ground point inside a polygon (even-odd rule)?
 bool inside_polygon(std::span<const Vec2> polygon, const Vec2& p);
 

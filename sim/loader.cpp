@@ -327,6 +327,9 @@ class Loader {
   void agent(const Val& v);
   void request(const Val& v, int id);
   void check_walks_and_reaches();
+  void aois(const Val& v);
+  void critical_event(const Val& v);
+  std::string aoi_member(const Val& v) const;
 
   void claim_name(const Val& v, const std::string& name, const char* kind);
   int figure_ref(const Val& v, const char* role) const;
@@ -1631,7 +1634,8 @@ Scenario Loader::run() {
   const Val top{root, start, ""};
   if (top.is_null()) fail_at(start, "the file is empty; expected a mapping starting with 'ava: 1'");
   if (!root.IsMap()) fail_at(root.Mark(), "expected a mapping with keys ava, settings, world, agents, requests; got " + describe(root));
-  const Map m(*this, top, {"ava", "description", "settings", "world", "agents", "requests"});
+  const Map m(*this, top,
+              {"ava", "description", "settings", "world", "agents", "requests", "aois", "critical_events", "road_ahead"});
   {
     auto v = m.raw("ava");
     if (!v) fail_at(start, "missing 'ava: 1' (the format version) at the top of the file");
@@ -1698,7 +1702,80 @@ Scenario Loader::run() {
     }
   }
   check_walks_and_reaches();
+  if (auto v = m.opt("aois")) aois(*v);
+  if (auto v = m.opt("road_ahead")) {
+    Val rv = *v;
+    rv.what = "road_ahead";
+    sc_.road_ahead = aoi_member(rv);
+  }
+  if (auto v = m.opt("critical_events")) {
+    const auto items = list(*v, kMaxItems, "critical events");
+    for (const auto& it : items) critical_event(named(it, "critical_events"));
+  }
   return std::move(sc_);
+}
+
+// A figure, a site ("figure.site") or an AOI group defined before it.
+std::string Loader::aoi_member(const Val& v) const {
+  const std::string n = string(v, "a figure, site or AOI name");
+  if (figure_index_.count(n) || site_index_.count(n)) return n;
+  for (const auto& g : sc_.aois)
+    if (g.name == n) return n;
+  std::vector<std::string> names;
+  for (const auto& f : sc_.figures) names.push_back(f.name);
+  for (const auto& st : sc_.sites) names.push_back(st.name);
+  for (const auto& g : sc_.aois) names.push_back(g.name);
+  fail(v, "unknown area of interest " + quote(n) + " (expected a figure, a site such as traffic_light.yellow, or an "
+          "AOI group defined above)" + suggest(n, names));
+}
+
+void Loader::aois(const Val& v) {
+  if (!v.node.IsMap()) fail(v, "expected a mapping of AOI names to lists of figures, sites or groups");
+  for (auto it = v.node.begin(); it != v.node.end(); ++it) {
+    Val key{it->first, it->first.Mark(), "aois"};
+    Val val{it->second, it->second.Mark(), "aois." + it->first.Scalar()};
+    AoiGroup g;
+    g.name = identifier(key, "AOI");
+    g.loc = {key.mark.line + 1, key.mark.column + 1};
+    if (figure_index_.count(g.name) || site_index_.count(g.name))
+      fail(key, "AOI " + quote(g.name) + " has the name of a figure; choose another name");
+    for (const auto& e : sc_.aois)
+      if (e.name == g.name) fail(key, "duplicate AOI " + quote(g.name));
+    const auto items = val.node.IsSequence() ? list(val, kMaxItems, "AOI members") : std::vector<Val>{val};
+    if (items.empty()) fail(val, "expected at least one figure, site or group");
+    for (const auto& m : items) g.members.push_back(aoi_member(m));
+    sc_.aois.push_back(std::move(g));
+  }
+}
+
+void Loader::critical_event(const Val& v) {
+  const Map m(*this, v, {"name", "agent", "when", "look_at", "deadline"});
+  CriticalEvent e;
+  e.name = identifier(m.req("name"), "critical event");
+  e.loc = {v.mark.line + 1, v.mark.column + 1};
+  for (const auto& o : sc_.critical_events)
+    if (o.name == e.name) fail(m.req("name"), "duplicate critical event " + quote(e.name));
+  if (auto a = m.opt("agent")) {
+    const std::string n = string(*a, "an agent name");
+    const auto idx = sc_.find_agent(n);
+    if (!idx) {
+      std::vector<std::string> names;
+      for (const auto& ag : sc_.agents) names.push_back(ag.name);
+      fail(*a, "unknown agent " + quote(n) + suggest(n, names));
+    }
+    e.agent = *idx;
+  } else if (sc_.agents.size() == 1) {
+    e.agent = 0;
+  } else {
+    fail(v, "critical event " + quote(e.name) + " needs `agent:` when the scenario has several agents");
+  }
+  e.when = compile(m.req("when", " (the condition of the event, e.g. 'distance(car, stanley) < 5')"));
+  const Val la = m.req("look_at", " (the figure, site or AOI that must be looked at)");
+  const auto items = la.node.IsSequence() ? list(la, kMaxItems, "look_at members") : std::vector<Val>{la};
+  if (items.empty()) fail(la, "expected at least one figure, site or AOI");
+  for (const auto& it : items) e.look_at.push_back(aoi_member(it));
+  if (auto d = m.opt("deadline")) e.deadline_s = seconds(*d, Range{0, 3600, true, false, "s"});
+  sc_.critical_events.push_back(std::move(e));
 }
 
 }  // namespace

@@ -107,22 +107,8 @@ namespace {
 bool arrived_at(const Scenario& sc, const SimState& st, const Request& r, const Vec2& feet) {
   const double stop = sc.settings.model.stop_distance_m;
   switch (r.goal.kind) {
-    case TargetRef::Kind::Figure: {
-      const PlacedShape s = placed_now(sc, st, r.goal.index);
-      // Footprint distance without allocating: radius for round shapes, box frame otherwise.
-      const double c = std::cos(rad(-s.yaw_deg)), sn = std::sin(rad(-s.yaw_deg));
-      const Vec2 d = feet - Vec2(s.position.x(), s.position.y());
-      const Vec2 l(c * d.x() - sn * d.y(), sn * d.x() + c * d.y());
-      double dist;
-      if (s.shape == Shape::Sphere || s.shape == Shape::Cylinder) {
-        dist = std::max(0.0, l.norm() - s.size.x());
-      } else {
-        const double dx = std::max(0.0, std::abs(l.x()) - s.size.x() / 2);
-        const double dy = std::max(0.0, std::abs(l.y()) - s.size.y() / 2);
-        dist = std::hypot(dx, dy);
-      }
-      return dist <= stop;
-    }
+    case TargetRef::Kind::Figure:
+      return ground_distance(placed_now(sc, st, r.goal.index), feet) <= stop;
     case TargetRef::Kind::Site: {
       const Vec3& w = st.site_world[r.goal.index];
       return std::hypot(w.x() - feet.x(), w.y() - feet.y()) <= stop;

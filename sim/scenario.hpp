@@ -187,6 +187,26 @@ struct Settings {
   ModelParameters model;
 };
 
+/// A named area of interest grouping figures, sites and other groups
+/// (`road` = road.left + road.right + car), for the statistics of analysis/.
+struct AoiGroup {
+  std::string name;
+  std::vector<std::string> members;  ///< figure, site ("fig.site") or group names
+  SourceLoc loc;
+};
+
+/// An event the agent must look at in time: while `when` holds it is on; at
+/// its onset the clock starts, and a fixation on `look_at` within `deadline_s`
+/// attends it (issue 4, critical events).
+struct CriticalEvent {
+  std::string name;
+  int agent = -1;
+  Expr when;
+  std::vector<std::string> look_at;  ///< figure, site or AOI group names
+  double deadline_s = 1.0;           ///< s (0, 3600]
+  SourceLoc loc;
+};
+
 struct Scenario {
   std::string path;          ///< as given on the command line
   std::string sha256;        ///< of the file's bytes
@@ -198,6 +218,9 @@ struct Scenario {
   std::optional<std::pair<Vec2, Vec2>> bounds;  ///< walkable rectangle (min, max), m; nullopt: unbounded
   std::vector<AgentSpec> agents;
   std::vector<Request> requests;
+  std::vector<AoiGroup> aois;            ///< user groups; every figure and site is an AOI too
+  std::vector<CriticalEvent> critical_events;
+  std::string road_ahead;                ///< AOI that is "the road ahead" for driving criteria, empty if none
 
   int frame_count() const;                       ///< frames the run will take at most
   double dt() const { return 1.0 / settings.frame_rate_hz; }

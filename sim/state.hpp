@@ -167,6 +167,7 @@ struct AgentState {
   std::vector<std::int64_t> last_in_view;     ///< last frame the figure was in view and moving
   std::vector<std::uint8_t> noticed;          ///< posted during this episode (an episode ends when it leaves view or stops)
   std::vector<std::uint8_t> seen;             ///< ever fixated (walks steer around seen avoid figures)
+  std::vector<std::uint8_t> touching;         ///< body in contact with the figure last frame (collisions)
   // --- spontaneous looking ---
   std::vector<CandidatePoint> candidates;     ///< capacity spontaneous_candidates
   int candidate_count = 0;
@@ -225,6 +226,7 @@ struct SimState {
   std::vector<int> agent_requests;     ///< request indices grouped by agent
   std::vector<double> request_started_s;
   std::vector<std::uint8_t> expectation;  ///< per request: expectation flag (seed 4.2.6)
+  std::vector<std::uint8_t> critical_on;  ///< per critical event: its condition held last frame
   FieldOfView* fov = nullptr;      ///< spontaneous looking's snapshot provider; not owned
   std::unique_ptr<FieldOfView> default_fov;  ///< the object-level one when none was given
   bool finished = false;

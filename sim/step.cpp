@@ -42,6 +42,7 @@ SimState make_state(const Scenario& sc, std::uint64_t seed, FieldOfView* fov) {
     a.last_in_view.assign(nf, -2);
     a.noticed.assign(nf, 0);
     a.seen.assign(nf, 0);
+    a.touching.assign(nf, 0);
     a.candidates.resize(static_cast<std::size_t>(std::max(1, p.spontaneous_candidates)));
     a.recent_points.assign(8, Vec3::Zero());
     a.recent_times.assign(8, -1e30);
@@ -49,6 +50,7 @@ SimState make_state(const Scenario& sc, std::uint64_t seed, FieldOfView* fov) {
     a.rng.reseed(splitmix64(seed) ^ spec.seed, i);
   }
   build_nets(sc, st);
+  st.critical_on.assign(sc.critical_events.size(), 0);
   if (fov) {
     st.fov = fov;
   } else {
@@ -65,6 +67,8 @@ FrameLog make_frame_log(const Scenario& sc, const SimState& st) {
   for (const AgentState& a : st.agents) cap += a.intention.capacity() + a.plist.capacity() + 4;
   log.entries.reserve(cap);
   log.fixations.reserve(sc.agents.size());
+  // Every critical event can start or end, and each agent touch a few things, per frame.
+  log.events.reserve(2 * sc.critical_events.size() + 8 * sc.agents.size() + 8);
   return log;
 }
 
@@ -110,6 +114,42 @@ void record_agent(const SimState& st, int agent, FrameLog& log) {
   f.nothing_new = f.spontaneous && a.nothing_visible;
 }
 
+void push_event(SimState& st, FrameLog& log, EventRecord::Kind kind, int index, int agent) {
+  if (log.events.size() < log.events.capacity()) log.events.push_back({kind, index, agent, st.frame, st.time_s});
+}
+
+/// Critical events: onsets and ends of their conditions, this frame's world.
+void critical_events(const Scenario& sc, SimState& st, FrameLog& log) {
+  const WorldContext ctx(sc, st);
+  for (std::size_t i = 0; i < sc.critical_events.size(); ++i) {
+    const CriticalEvent& e = sc.critical_events[i];
+    const bool on = e.when.eval_bool(ctx);
+    if (on != static_cast<bool>(st.critical_on[i]))
+      push_event(st, log, on ? EventRecord::Kind::CriticalOnset : EventRecord::Kind::CriticalEnd,
+                 static_cast<int>(i), e.agent);
+    st.critical_on[i] = on;
+  }
+}
+
+/// Collisions: the agent's body reaches a moving figure (the car reaches the
+/// agent) or an avoid figure of its walk (it walks into a toy). One record per contact.
+void collisions(const Scenario& sc, SimState& st, FrameLog& log, int agent) {
+  AgentState& a = st.agents[agent];
+  const AgentSpec& spec = sc.agents[agent];
+  const Vec2 feet(a.body.feet.x(), a.body.feet.y());
+  const double r = sc.settings.model.body_radius_m;
+  auto check = [&](int f) {
+    if (f == spec.figure || st.figures[f].held_by >= 0 || sc.figures[f].agent >= 0) return;
+    const bool touch = ground_distance(placed_now(sc, st, f), feet) <= r &&
+                       st.figures[f].position.z() < spec.eye_height_m;  // not flying overhead
+    if (touch && !a.touching[f]) push_event(st, log, EventRecord::Kind::Collision, f, agent);
+    a.touching[f] = touch;
+  };
+  for (int f : st.moving) check(f);
+  if (a.motor == MotorPhase::Walking && a.motor_request >= 0)
+    for (int f : sc.requests[a.motor_request].avoid) check(f);
+}
+
 bool all_done(const SimState& st) {
   return std::all_of(st.agents.begin(), st.agents.end(), [](const AgentState& a) { return a.queue_done; });
 }
@@ -121,6 +161,7 @@ void step(const Scenario& sc, SimState& st, FrameLog& log) {
   log.time_s = st.time_s;
   log.entries.clear();
   log.fixations.clear();
+  log.events.clear();
   const int n = static_cast<int>(st.agents.size());
   // 1. world
   update_world(sc, st);
@@ -136,7 +177,11 @@ void step(const Scenario& sc, SimState& st, FrameLog& log) {
   // 5. motor
   for (int i = 0; i < n; ++i) motor_step(sc, st, i);
   // 6. events
-  for (int i = 0; i < n; ++i) record_agent(st, i, log);
+  critical_events(sc, st, log);
+  for (int i = 0; i < n; ++i) {
+    collisions(sc, st, log, i);
+    record_agent(st, i, log);
+  }
   ++st.frame;
   st.time_s = static_cast<double>(st.frame) * sc.dt();
   const WorldContext ctx(sc, st);

@@ -5,7 +5,7 @@
 //   3. nets post task queue manager, nets -> IntentionList (nets.cpp)
 //   4. GazeNet   arbitration, timing, head-eye           (gazenet.cpp)
 //   5. motor     walking and hands                       (motor.cpp)
-//   6. events    frame records and ended fixations into FrameLog
+//   6. events    critical events, collisions, frame records, ended fixations
 // No heap allocation happens inside step(): everything is sized by make_state().
 #pragma once
 #include <cstdint>
@@ -47,12 +47,27 @@ struct AgentFrame {
   GazePhase phase = GazePhase::Start;
 };
 
+/// Something that happened this frame that the statistics need (issue 4).
+struct EventRecord {
+  enum class Kind : std::uint8_t {
+    CriticalOnset,  ///< a critical event's condition became true
+    CriticalEnd,    ///< and false again
+    Collision,      ///< an agent's body touched a moving figure or an avoid figure of its walk
+  };
+  Kind kind = Kind::CriticalOnset;
+  int index = -1;   ///< critical event (Scenario::critical_events) or the figure touched
+  int agent = -1;
+  std::int64_t frame = 0;
+  double time_s = 0.0;
+};
+
 struct FrameLog {
   std::int64_t frame = 0;
   double time_s = 0.0;
   std::vector<AgentFrame> agents;
   std::vector<GazeEntry> entries;         ///< list contents, as displayed (attended entry first)
   std::vector<FixationRecord> fixations;  ///< fixations that ended this frame
+  std::vector<EventRecord> events;        ///< critical onsets/ends and collisions of this frame
 };
 
 /// Allocates the state for a run: figures at their start, agents at their start

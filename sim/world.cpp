@@ -22,21 +22,7 @@ bool WorldContext::inside(PlaceRef p, int region) const {
   const Vec2 g(w.x(), w.y());
   if (region >= 0) return inside_polygon(sc_.regions[region].polygon, g);
   const int fig = -1 - region;
-  const PlacedShape s = placed_now(sc_, st_, fig);
-  // Footprint of a box is a rectangle: test in its frame, without allocating.
-  const double c = std::cos(rad(-s.yaw_deg)), sn = std::sin(rad(-s.yaw_deg));
-  const Vec2 d = g - Vec2(s.position.x(), s.position.y());
-  const Vec2 l(c * d.x() - sn * d.y(), sn * d.x() + c * d.y());
-  switch (s.shape) {
-    case Shape::Sphere:
-    case Shape::Cylinder:
-      return l.norm() <= s.size.x();
-    case Shape::Box:
-    case Shape::Plane:
-    case Shape::Mesh:
-      return std::abs(l.x()) <= s.size.x() / 2 && std::abs(l.y()) <= s.size.y() / 2;
-  }
-  return false;
+  return ground_distance(placed_now(sc_, st_, fig), g) <= 0.0;
 }
 
 Vec3 motion_position(const Figure& f, double t) {

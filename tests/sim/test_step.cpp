@@ -147,3 +147,33 @@ TEST(MotionSensor, PListHoldsAboutFourMovingObjects) {
   for (const auto& f : r.frames) most = std::max(most, f.plist.size());
   EXPECT_EQ(most, 4u);
 }
+
+TEST(Events, CriticalOnsetsAndCollisionsAreRecorded) {
+  // A ball rolls straight through where the agent stands; a critical event is
+  // on while the ball is within 2 m.
+  const Scenario sc = load(base_world("    - name: ball\n      shape: sphere\n      radius: 0.3\n      color: [1, 1, 0]\n"
+                                      "      motion: {path: [[10, 0, 0.3], [-10, 0, 0.3]], speed: 4, start: 1}\n") +
+                           "requests: []\n"
+                           "critical_events:\n  - {name: ball_near, when: 'distance(ball, al) < 2', look_at: ball}\n");
+  SimState st = make_state(sc, 1);
+  FrameLog log = make_frame_log(sc, st);
+  std::vector<EventRecord> events;
+  while (!st.finished) {
+    step(sc, st, log);
+    events.insert(events.end(), log.events.begin(), log.events.end());
+  }
+  ASSERT_EQ(events.size(), 3u);
+  // The ball's centre is 2 m from the agent's centre (at eye height / 2 ... the
+  // agent's centre of mass) when it is about 1.9 m away along x: onset near
+  // t = 1 + (10 - 1.9) / 4.
+  EXPECT_EQ(events[0].kind, EventRecord::Kind::CriticalOnset);
+  EXPECT_EQ(events[0].index, 0);
+  EXPECT_NEAR(events[0].time_s, 1.0 + (10.0 - std::sqrt(4.0 - std::pow(0.3 - (sc.agents[0].eye_height_m + 0.12) / 2, 2))) / 4.0,
+              1.5 / 30);
+  // Contact when the ball's edge reaches the body (0.3 + 0.25 m).
+  EXPECT_EQ(events[1].kind, EventRecord::Kind::Collision);
+  EXPECT_EQ(events[1].index, sc.find_figure("ball").value());
+  EXPECT_NEAR(events[1].time_s, 1.0 + (10.0 - 0.55) / 4.0, 1.5 / 30);
+  EXPECT_EQ(events[2].kind, EventRecord::Kind::CriticalEnd);
+  EXPECT_NEAR(events[2].time_s - events[0].time_s, 2 * (events[1].time_s - events[0].time_s) + 2 * 0.55 / 4, 2.0 / 30);
+}

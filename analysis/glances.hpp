@@ -1,0 +1,177 @@
+// The glance model of ISO 15007:2020 and SAE J2396 over fixations.csv, per
+// agent and AOI, with the metric names of Tobii Pro Lab next to the ISO ones
+// (/work/shared/reference/formats.md, psychology.md "Glance criteria").
+//
+// Times are the log's: the run starts at 0 s, a fixation runs from start_s
+// (its saccade landed) to end_s (the next saccade starts), so the gap between
+// two fixations is the saccade, the transition from one to the next.
+//
+// - Visit (dwell, Tobii "Visit"): a maximal run of consecutive fixations of one
+//   agent, in start order, on the AOI; from the first fixation's start to the
+//   last fixation's end: the saccades inside are included, the transition in
+//   is not.
+// - Glance (ISO 15007 / SAE J2396, Tobii "Glance"): the same run, but from the
+//   moment gaze moves toward the AOI, the end of the fixation just before the
+//   run (whatever it was on), to the run's end: transition in + dwell. The
+//   agent's first fixation has no transition in; its glance starts with it.
+//
+// Functions taking `agent_fixations` want the fixations of one agent in start
+// order, as by_agent() / fixations_of() give them (std::invalid_argument
+// otherwise).
+#pragma once
+#include <cstddef>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "analysis/aoi.hpp"
+#include "analysis/log.hpp"
+
+namespace ava::analysis {
+
+/// Label of the glances on none of the AOIs in the glance sequence and the
+/// transition matrix (cannot clash: scenario names are identifiers).
+inline constexpr const char* kOtherAoi = "(other)";
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();  ///< "no value" (empty in CSV)
+
+/// Distinct agents of a log, sorted.
+std::vector<std::string> agents(const std::vector<Fixation>& fixations);
+/// Each agent's fixations in start order (start_s, then start_frame; stable).
+std::map<std::string, std::vector<Fixation>> by_agent(const std::vector<Fixation>& fixations);
+std::vector<Fixation> fixations_of(const std::vector<Fixation>& fixations, const std::string& agent);
+
+struct Glance {
+  std::string agent, aoi;
+  int number = 0;             ///< 1-based: the agent's nth glance at this AOI
+  double start_s = 0;         ///< s: gaze starts moving toward the AOI (end of the previous fixation)
+  double end_s = 0;           ///< s: end of the run's last fixation (gaze moves away)
+  double dwell_start_s = 0;   ///< s: start of the run's first fixation (the visit's start)
+  std::size_t first_fixation = 0;  ///< index of the run's first fixation in agent_fixations
+  std::size_t fixations = 0;       ///< fixations in the run
+  double glance_ms() const { return (end_s - start_s) * 1000.0; }  ///< ms, transition in + dwell
+  double dwell_ms() const { return (end_s - dwell_start_s) * 1000.0; }  ///< ms, the visit
+};
+
+/// The agent's glances at one AOI (fixations on it by membership, so a
+/// figure's glance spans looks at several of its sites), in time order.
+std::vector<Glance> glances(const std::vector<Fixation>& agent_fixations, const Aoi& aoi);
+/// Glances of every agent at every AOI, sorted by agent, AOI name, number.
+std::vector<Glance> all_glances(const std::vector<Fixation>& fixations, const std::vector<Aoi>& aois);
+
+/// The agent's glances over the partition of its fixations by primary AOI
+/// (primary_aoi(): the most specific AOI, kOtherAoi when on none); consecutive
+/// fixations with the same primary AOI merge into one glance, so consecutive
+/// glances are always on different AOIs (SAE J2396 excludes self-transitions
+/// at glance level). In time order; `number` counts per AOI.
+std::vector<Glance> glance_sequence(const std::vector<Fixation>& agent_fixations, const std::vector<Aoi>& aois);
+
+/// Per agent and AOI. Counts and totals are 0 for an AOI never looked at;
+/// means, maxima and times to first are NaN (empty fields in CSV).
+struct AoiMetrics {
+  std::string agent, aoi;
+  // ISO 15007 / SAE J2396 glances.
+  int number_of_glances = 0;
+  double glance_duration_mean_ms = kNaN;   ///< ms
+  double glance_duration_max_ms = kNaN;    ///< ms
+  double total_glance_time_ms = 0;        ///< ms
+  double glance_frequency_hz = 0;         ///< Hz: glances / run duration
+  double time_to_first_glance_ms = kNaN;   ///< ms from the run start to the first glance's start
+  double dwell_time_total_ms = 0;         ///< ms: sum of visit durations (transitions in excluded)
+  // Tobii Pro Lab fixation and visit metrics.
+  int number_of_fixations = 0;
+  double total_duration_of_fixations_ms = 0;    ///< ms (from start_s/end_s, so it adds up with the glances)
+  double average_duration_of_fixations_ms = kNaN;  ///< ms
+  double time_to_first_fixation_ms = kNaN;       ///< ms from the run start to the first fixation's start
+  double duration_of_first_fixation_ms = kNaN;   ///< ms
+  int number_of_visits = 0;
+  double total_duration_of_visits_ms = 0;       ///< ms (= dwell_time_total_ms)
+  int number_of_revisits = 0;                   ///< visits after the first: visits - 1, 0 when never visited
+};
+
+/// `run_s` (s, > 0): the run's duration, the base of glance_frequency_hz.
+AoiMetrics aoi_metrics(const std::vector<Fixation>& agent_fixations, const Aoi& aoi, double run_s);
+/// One row per agent of the log and AOI (AOIs never looked at included),
+/// sorted by agent then AOI name.
+std::vector<AoiMetrics> all_aoi_metrics(const std::vector<Fixation>& fixations, const std::vector<Aoi>& aois,
+                                        double run_s);
+
+/// Glance-to-glance transitions of one agent over glance_sequence(): rows
+/// "from", columns "to". The diagonal is 0 (self-transitions excluded, SAE J2396).
+struct Transitions {
+  std::string agent;
+  std::vector<std::string> labels;  ///< the AOIs' names in the given order, then kOtherAoi if a glance is on none
+  std::vector<std::vector<int>> counts;          ///< [from][to]
+  std::vector<std::vector<double>> probability;  ///< counts / row sum (J2396 "link value probability"); 0 for a row with none
+  int count(const std::string& from, const std::string& to) const;      ///< 0 for unknown labels
+  double prob(const std::string& from, const std::string& to) const;    ///< 0 for unknown labels
+};
+Transitions transitions(const std::vector<Fixation>& agent_fixations, const std::vector<Aoi>& aois);
+/// One per agent, sorted by agent.
+std::vector<Transitions> all_transitions(const std::vector<Fixation>& fixations, const std::vector<Aoi>& aois);
+
+/// How long a monitored site went unseen: the intervals from the end of one
+/// glance at it to the start of the next (glances() at `site`), plus the one
+/// from the run start to the first glance (0 when the first fixation of the
+/// run is on it). The time from the last glance to the end of the run is kept
+/// apart: the run cut it short, so it is not a complete interval.
+struct IntervalStats {
+  std::string agent, aoi;
+  std::vector<double> intervals_s;   ///< s, in time order; one per glance
+  int count = 0;                     ///< intervals (= glances at the site)
+  double mean_s = kNaN, max_s = kNaN;  ///< s; NaN without intervals
+  double threshold_s = 0;            ///< s, as given
+  int over_threshold = 0;            ///< intervals longer than threshold_s
+  double share_over_threshold = 0;   ///< over_threshold / count; 0 without intervals
+  double unseen_at_end_s = 0;        ///< s: end of the last glance (run start if none) to run_s
+};
+IntervalStats monitor_intervals(const std::vector<Fixation>& agent_fixations, const Aoi& site, double threshold_s,
+                                double run_s);
+
+/// Where one agent's time went. Fixation time is counted inside [0, run_s].
+struct TimeShares {
+  std::string agent;
+  double run_s = 0;        ///< s
+  double fixation_s = 0;   ///< s covered by fixations
+  /// Share of fixation time per level; intentional, exogenous and spontaneous always present.
+  std::map<std::string, double> level;
+  /// Share of fixation time per source net (those that occur).
+  std::map<std::string, double> source;
+  /// Share of run time covered by no fixation: the saccades (and the latency before the first fixation).
+  double saccade_share = 0;
+};
+TimeShares time_shares(const std::vector<Fixation>& agent_fixations, double run_s);
+
+// NHTSA, "Visual-Manual NHTSA Driver Distraction Guidelines for In-Vehicle
+// Electronic Devices", Federal Register 78 FR 24817 (April 2013), eye glance
+// criteria while performing a task: mean glance away from the forward road
+// scene <= 2.0 s; no more than 15 % (rounded up) of those glances longer than
+// 2.0 s; their total (eyes-off-road time) <= 12.0 s. (NHTSA asks this of 21
+// of 24 test participants; here it is judged per simulated agent.)
+inline constexpr double kNhtsaMaxMeanOffRoadGlanceS = 2.0;   ///< s
+inline constexpr double kNhtsaLongGlanceS = 2.0;             ///< s: a "long" off-road glance is longer than this
+inline constexpr double kNhtsaMaxLongGlanceShare = 0.15;     ///< of the off-road glances, rounded up
+inline constexpr double kNhtsaMaxTotalEyesOffRoadS = 12.0;   ///< s per task
+
+struct DrivingCriteria {
+  std::string agent, road;
+  double t0_s = 0, t1_s = 0;               ///< s, the task's window
+  int off_road_glances = 0;
+  double longest_off_road_glance_s = 0;    ///< s; 0 without off-road glances
+  double mean_off_road_glance_s = kNaN;     ///< s; NaN without off-road glances
+  int long_off_road_glances = 0;           ///< longer than kNhtsaLongGlanceS
+  double share_long_off_road_glances = 0;  ///< long / off-road glances; 0 without
+  int long_glances_allowed = 0;            ///< 15 % of off_road_glances rounded up (NHTSA)
+  double total_eyes_off_road_s = 0;        ///< s
+  bool mean_pass = true, long_glance_pass = true, total_pass = true;
+  bool pass() const { return mean_pass && long_glance_pass && total_pass; }
+};
+/// Off-road glances are the glances of glance_sequence(agent_fixations, aois)
+/// whose fixations are not on `road` (a site of the road, or a member of a
+/// road group, is on the road). Glances are clipped to [t0_s, t1_s]; those
+/// that do not overlap it are left out.
+DrivingCriteria driving_criteria(const std::vector<Fixation>& agent_fixations, const std::vector<Aoi>& aois,
+                                 const Aoi& road, double t0_s, double t1_s);
+
+}  // namespace ava::analysis
