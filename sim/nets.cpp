@@ -600,6 +600,33 @@ void update_search(const Scenario& sc, SimState& st, Net& n, int net_index) {
 
 }  // namespace
 
+double demanded_rate_hz(const Scenario& sc, const SimState& st, int agent) {
+  const AgentState& a = st.agents[agent];
+  const double dt = sc.dt();
+  double hz = 0.0;
+  for (int i = 0; i < a.net_count; ++i) {
+    const Net& n = st.nets[a.first_net + i];
+    if (!is_task_phase(n.phase)) continue;
+    const Request& r = sc.requests[n.request];
+    switch (n.kind) {
+      case NetKind::Monitor: {
+        if (r.action == Action::LimitMonitor && !n.limit_active) break;
+        const double thr = n.limit_active ? r.limit_threshold_frames : r.threshold_frames;
+        hz += n.site_count / (thr * dt);
+        break;
+      }
+      case NetKind::Locomotion:
+        hz += 1.0 / (r.goal_threshold_frames * dt) + 1.0 / (ground_threshold_frames(sc, st, n.agent, r) * dt);
+        break;
+      case NetKind::Limit:
+      case NetKind::Reach:
+      case NetKind::Search:
+        break;
+    }
+  }
+  return hz;
+}
+
 void update_nets(const Scenario& sc, SimState& st, int agent) {
   AgentState& a = st.agents[agent];
   const WorldContext ctx(sc, st);

@@ -37,6 +37,9 @@ void nets_on_fixation_start(const Scenario& sc, SimState& st, int agent, const G
 bool attention_engaged(const SimState& st, int agent);
 /// Number of the agent's nets that are Active or Released.
 int active_net_count(const SimState& st, int agent);
+/// The sampling rate the agent's running monitoring nets demand: the sum over
+/// their sites of 1 / threshold (the threshold in force, limit or not), Hz.
+double demanded_rate_hz(const Scenario& sc, const SimState& st, int agent);
 /// Divided attention: a visual search or more than one task net active (seed 4.2).
 bool divided_attention(const SimState& st, int agent);
 

@@ -74,7 +74,7 @@ FrameLog make_frame_log(const Scenario& sc, const SimState& st) {
 
 namespace {
 
-void record_agent(const SimState& st, int agent, FrameLog& log) {
+void record_agent(const Scenario& sc, const SimState& st, int agent, FrameLog& log) {
   const AgentState& a = st.agents[agent];
   AgentFrame& f = log.agents[agent];
   f.feet = a.body.feet;
@@ -82,6 +82,7 @@ void record_agent(const SimState& st, int agent, FrameLog& log) {
   f.he = a.he;
   f.inflation_s = a.inflation_s;
   f.active_nets = active_net_count(st, agent);
+  f.demanded_rate_hz = demanded_rate_hz(sc, st, agent);
   f.has_target = a.in_fixation;
   f.target = a.in_fixation ? a.fixation_entry : GazeEntry{};
   f.landed = a.in_fixation ? a.fixation_landed : -1;
@@ -180,7 +181,7 @@ void step(const Scenario& sc, SimState& st, FrameLog& log) {
   critical_events(sc, st, log);
   for (int i = 0; i < n; ++i) {
     collisions(sc, st, log, i);
-    record_agent(st, i, log);
+    record_agent(sc, st, i, log);
   }
   ++st.frame;
   st.time_s = static_cast<double>(st.frame) * sc.dt();

@@ -43,6 +43,7 @@ struct AgentFrame {
   int plist_count = 0;
   HeadEyeState he;
   double inflation_s = 0.0;    ///< response-time inflation of the latest latency
+  double demanded_rate_hz = 0.0;  ///< sum over monitored sites of 1 / their threshold now (monitors and locomotion)
   int active_nets = 0;
   GazePhase phase = GazePhase::Start;
 };
