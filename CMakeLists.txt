@@ -17,7 +17,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 
 add_subdirectory(sim)
+add_subdirectory(analysis)
 add_subdirectory(viz)
+add_subdirectory(reports)
 add_subdirectory(app)
 
 if(AVA_BUILD_TESTS)

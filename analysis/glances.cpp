@@ -1,6 +1,7 @@
 #include "analysis/glances.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace ava::analysis {
@@ -237,7 +238,7 @@ IntervalStats monitor_intervals(const std::vector<Fixation>& agent_fixations, co
     for (double v : s.intervals_s) {
       sum += v;
       mx = std::max(mx, v);
-      if (v > threshold_s) ++s.over_threshold;
+      if (v > threshold_s + kTimeEpsilonS) ++s.over_threshold;
     }
     s.mean_s = sum / s.count;
     s.max_s = mx;
@@ -287,17 +288,17 @@ DrivingCriteria driving_criteria(const std::vector<Fixation>& agent_fixations, c
     ++d.off_road_glances;
     d.total_eyes_off_road_s += dur;
     d.longest_off_road_glance_s = std::max(d.longest_off_road_glance_s, dur);
-    if (dur > kNhtsaLongGlanceS) ++d.long_off_road_glances;
+    if (dur > kNhtsaLongGlanceS + kTimeEpsilonS) ++d.long_off_road_glances;
   }
   if (d.off_road_glances > 0) {
     d.mean_off_road_glance_s = d.total_eyes_off_road_s / d.off_road_glances;
     d.share_long_off_road_glances = static_cast<double>(d.long_off_road_glances) / d.off_road_glances;
-    d.mean_pass = d.mean_off_road_glance_s <= kNhtsaMaxMeanOffRoadGlanceS;
+    d.mean_pass = d.mean_off_road_glance_s <= kNhtsaMaxMeanOffRoadGlanceS + kTimeEpsilonS;
   }
-  // 15 % rounded up, in integers (0.15 * 20 must give 3, not 3.0000000000000004 -> 4).
-  d.long_glances_allowed = (15 * d.off_road_glances + 99) / 100;
+  // 15 % rounded up, in integers so that 15 % of 20 is exactly 3.
+  d.long_glances_allowed = (kNhtsaMaxLongGlancePercent * d.off_road_glances + 99) / 100;
   d.long_glance_pass = d.long_off_road_glances <= d.long_glances_allowed;
-  d.total_pass = d.total_eyes_off_road_s <= kNhtsaMaxTotalEyesOffRoadS;
+  d.total_pass = d.total_eyes_off_road_s <= kNhtsaMaxTotalEyesOffRoadS + kTimeEpsilonS;
   return d;
 }
 

@@ -1,6 +1,6 @@
 // The glance model of ISO 15007:2020 and SAE J2396 over fixations.csv, per
 // agent and AOI, with the metric names of Tobii Pro Lab next to the ISO ones
-// (/work/shared/reference/formats.md, psychology.md "Glance criteria").
+// (the formats our users already read: Tobii Pro Lab, EyeLink, Pupil Cloud).
 //
 // Times are the log's: the run starts at 0 s, a fixation runs from start_s
 // (its saccade landed) to end_s (the next saccade starts), so the gap between
@@ -33,6 +33,11 @@ namespace ava::analysis {
 /// Label of the glances on none of the AOIs in the glance sequence and the
 /// transition matrix (cannot clash: scenario names are identifiers).
 inline constexpr const char* kOtherAoi = "(other)";
+
+/// s: slack of time comparisons against thresholds. The logs' times have
+/// 0.1 ms resolution; differences of them are off by binary rounding (3.1 - 1.1
+/// is 2.0000000000000004), never by 1 ns, so "over 2.0 s" means > 2.0 + 1e-9.
+inline constexpr double kTimeEpsilonS = 1e-9;
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();  ///< "no value" (empty in CSV)
 
@@ -122,7 +127,7 @@ struct IntervalStats {
   int count = 0;                     ///< intervals (= glances at the site)
   double mean_s = kNaN, max_s = kNaN;  ///< s; NaN without intervals
   double threshold_s = 0;            ///< s, as given
-  int over_threshold = 0;            ///< intervals longer than threshold_s
+  int over_threshold = 0;            ///< intervals longer than threshold_s (+ kTimeEpsilonS)
   double share_over_threshold = 0;   ///< over_threshold / count; 0 without intervals
   double unseen_at_end_s = 0;        ///< s: end of the last glance (run start if none) to run_s
 };
@@ -151,7 +156,7 @@ TimeShares time_shares(const std::vector<Fixation>& agent_fixations, double run_
 // of 24 test participants; here it is judged per simulated agent.)
 inline constexpr double kNhtsaMaxMeanOffRoadGlanceS = 2.0;   ///< s
 inline constexpr double kNhtsaLongGlanceS = 2.0;             ///< s: a "long" off-road glance is longer than this
-inline constexpr double kNhtsaMaxLongGlanceShare = 0.15;     ///< of the off-road glances, rounded up
+inline constexpr int kNhtsaMaxLongGlancePercent = 15;        ///< % of the off-road glances, rounded up
 inline constexpr double kNhtsaMaxTotalEyesOffRoadS = 12.0;   ///< s per task
 
 struct DrivingCriteria {

@@ -1,2 +1,2 @@
 add_executable(ava main.cpp)
-target_link_libraries(ava PRIVATE ava_viz ava_sim)
+target_link_libraries(ava PRIVATE ava_reports ava_viz ava_analysis ava_sim)

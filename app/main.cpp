@@ -16,6 +16,7 @@
 #include "sim/conspicuity.hpp"
 #include "sim/loader.hpp"
 #include "sim/output.hpp"
+#include "reports/run_outputs.hpp"
 #include "sim/run.hpp"
 #include "viz/osmesa_fov.hpp"
 #include "viz/png.hpp"
@@ -36,15 +37,18 @@ const char* kUsage =
     "Predicts where the agents of SCENARIO look while doing their tasks.\n"
     "\n"
     "commands:\n"
-    "  run        simulate and write fixations.csv, frames.csv and run.json into DIR\n"
+    "  run        simulate and write into DIR the logs (fixations.csv, frames.csv,\n"
+    "             run.json) and the statistics (aoi_metrics.csv, glances.csv,\n"
+    "             transitions.csv, load.csv, critical_events.csv, summary.json);\n"
+    "             prints per AOI glances and dwell, per critical event the verdict\n"
     "  validate   load and check SCENARIO only; prints what it holds\n"
     "\n"
     "options:\n"
     "  --out DIR  output folder (created if missing; files are replaced only when\n"
     "             the run completes)\n"
     "  --seed N   run seed, a non-negative integer (default: the scenario's settings.seed)\n"
-    "  --quiet    no progress on stderr (progress shows only on a terminal, for\n"
-    "             runs longer than a second)\n"
+    "  --quiet    no table on stdout and no progress on stderr (progress shows\n"
+    "             only on a terminal, for runs longer than a second)\n"
     "  --snapshots  write each spontaneous-looking snapshot into DIR/snapshots/:\n"
     "             AGENT_fFRAME_view.png, _conspicuity.png and _points.png\n"
     "  --object-contrast  spontaneous looking by object-level colour contrast\n"
@@ -158,6 +162,7 @@ int cmd_run(const std::vector<std::string>& args) {
       }
     }
     ava::RunWriter writer(sc, *out);
+    ava::reports::RunStatistics stats(sc);
     const auto t0 = std::chrono::steady_clock::now();  // progress display only, never the simulation
     auto last = t0;
     bool shown = false;
@@ -165,6 +170,7 @@ int cmd_run(const std::vector<std::string>& args) {
     const ava::SimState st = ava::run_scenario(sc, seed.value_or(sc.settings.seed), fov.get(),
                                                [&](const ava::SimState& s, const ava::FrameLog& log) {
                                                  writer.on_frame(log);
+                                                 stats.on_frame(log);
                                                  if (!progress) return;
                                                  const auto now = std::chrono::steady_clock::now();
                                                  if (now - t0 < std::chrono::seconds(1) ||
@@ -177,7 +183,10 @@ int cmd_run(const std::vector<std::string>& args) {
                                                               static_cast<long long>(total));
                                                });
     if (shown) std::fprintf(stderr, "\n");
+    stats.finish(st.time_s);
+    ava::reports::write_files_atomically(*out, stats.files());
     writer.commit(st, st.fov ? st.fov->name() : "none");
+    if (!quiet) std::cout << stats.table();
   } catch (const std::exception& e) {
     std::cerr << "ava: run failed: " << e.what() << "\n";
     if (created) fs::remove_all(*out, ec);

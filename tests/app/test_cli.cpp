@@ -118,7 +118,10 @@ std::set<std::string> entries(const fs::path& dir) {  // dot files included
   return names;
 }
 
-const std::set<std::string> kOutputs = {"fixations.csv", "frames.csv", "run.json"};
+// The logs and the statistics `ava run` writes (README).
+const std::set<std::string> kOutputs = {"fixations.csv", "frames.csv",   "run.json",  "aoi_metrics.csv",
+                                        "glances.csv",   "transitions.csv", "load.csv", "critical_events.csv",
+                                        "summary.json"};
 
 class Cli : public ::testing::Test {
  protected:
@@ -585,7 +588,9 @@ TEST_F(Cli, FailedRunLeavesAnExistingFolderUntouched) {
 
   // A run that completes replaces the logs and leaves other files alone.
   run_ok(kRoad, out);
-  EXPECT_EQ(entries(out), (std::set<std::string>{"fixations.csv", "frames.csv", "notes.txt", "run.json"}));
+  std::set<std::string> expected = kOutputs;
+  expected.insert("notes.txt");
+  EXPECT_EQ(entries(out), expected);
   EXPECT_EQ(split_lines(slurp(out / "fixations.csv")).at(0), ava::kFixationsHeader);
   EXPECT_EQ(slurp(out / "notes.txt"), "mine\n");
 }

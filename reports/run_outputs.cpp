@@ -1,0 +1,303 @@
+#include "reports/run_outputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "analysis/csv_out.hpp"
+#include "sim/output.hpp"
+
+namespace ava::reports {
+namespace {
+
+constexpr double kAchievedWindow_s = 5.0;  ///< trailing window of the achieved sampling rate; model's choice
+
+std::string num(double v, const char* fmt = "%.4f") {
+  if (std::isnan(v)) return "null";
+  char b[64];
+  if (v == 0.0) v = 0.0;
+  std::snprintf(b, sizeof b, fmt, v);
+  return b;
+}
+
+std::string jstr(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    o += c;
+  }
+  return o + "\"";
+}
+
+}  // namespace
+
+RunStatistics::RunStatistics(const Scenario& sc) : sc_(sc) {
+  // Every figure (agents too) and every site is an area of interest, and so is every group.
+  for (const Figure& f : sc.figures) aois_.push_back({f.name, {f.name}});
+  for (const Site& st : sc.sites) aois_.push_back({st.name, {st.name}});
+  for (const AoiGroup& g : sc.aois) aois_.push_back({g.name, expand(g.members)});
+  std::sort(aois_.begin(), aois_.end(), [](const analysis::Aoi& a, const analysis::Aoi& b) { return a.name < b.name; });
+}
+
+std::vector<std::string> RunStatistics::expand(const std::vector<std::string>& names) const {
+  std::vector<std::string> out;
+  for (const std::string& n : names) {
+    const auto g = std::find_if(sc_.aois.begin(), sc_.aois.end(), [&](const AoiGroup& a) { return a.name == n; });
+    if (g == sc_.aois.end()) {
+      out.push_back(n);
+    } else {
+      for (const std::string& m : expand(g->members)) out.push_back(m);
+    }
+  }
+  return out;
+}
+
+void RunStatistics::on_frame(const FrameLog& log) {
+  for (const FixationRecord& r : log.fixations) {
+    analysis::Fixation f{};
+    f.agent = sc_.agents[r.agent].name;
+    f.start_frame = r.start_frame;
+    f.end_frame = r.end_frame;
+    f.start_s = r.start_s;
+    f.end_s = r.end_s;
+    f.duration_ms = (r.end_s - r.start_s) * 1000.0;
+    f.target = target_name(sc_, r.entry, r.landed, r.point);
+    f.target_kind = to_string(r.entry.kind);
+    f.level = to_string(r.entry.level);
+    f.source = to_string(r.entry.source);
+    f.x = r.point.x();
+    f.y = r.point.y();
+    f.z = r.point.z();
+    fixations_.push_back(std::move(f));
+  }
+  for (const EventRecord& e : log.events) {
+    switch (e.kind) {
+      case EventRecord::Kind::CriticalOnset: {
+        const CriticalEvent& ce = sc_.critical_events[e.index];
+        onsets_.push_back({ce.name, sc_.agents[ce.agent].name, e.time_s, ce.deadline_s, expand(ce.look_at)});
+        break;
+      }
+      case EventRecord::Kind::CriticalEnd:
+        break;
+      case EventRecord::Kind::Collision:
+        collisions_.push_back({sc_.agents[e.agent].name, sc_.figures[e.index].name, e.time_s});
+        break;
+    }
+  }
+  for (std::size_t i = 0; i < log.agents.size(); ++i) {
+    const AgentFrame& a = log.agents[i];
+    load_.push_back({log.frame, log.time_s, static_cast<int>(i), a.intention_count, a.plist_count, a.active_nets,
+                     a.inflation_s * 1000.0, a.demanded_rate_hz});
+  }
+}
+
+void RunStatistics::finish(double run_s) {
+  run_s_ = run_s;
+  std::stable_sort(fixations_.begin(), fixations_.end(), [](const analysis::Fixation& a, const analysis::Fixation& b) {
+    return a.agent != b.agent ? a.agent < b.agent : a.start_frame < b.start_frame;
+  });
+  critical_ = analysis::critical_outcomes(fixations_, onsets_);
+  metrics_ = analysis::all_aoi_metrics(fixations_, aois_, run_s);
+  analysis_files_ = {{"aoi_metrics.csv", analysis::aoi_metrics_csv(metrics_)},
+                     {"glances.csv", analysis::glances_csv(analysis::all_glances(fixations_, aois_))},
+                     {"transitions.csv", analysis::transitions_csv(analysis::all_transitions(fixations_, aois_))}};
+  shares_.clear();
+  intervals_.clear();
+  driving_.clear();
+  for (const AgentSpec& ag : sc_.agents) {
+    const auto mine = analysis::fixations_of(fixations_, ag.name);
+    shares_.push_back(analysis::time_shares(mine, run_s));
+    // Monitored sites against the threshold their task asked for.
+    for (const Request& r : sc_.requests) {
+      if (r.agent < 0 || sc_.agents[r.agent].name != ag.name) continue;
+      if (r.action != Action::Monitor && r.action != Action::LimitMonitor) continue;
+      std::vector<std::string> names;
+      for (int si : r.sites) names.push_back(sc_.sites[si].name);
+      if (names.empty() && r.object >= 0) names.push_back(sc_.figures[r.object].name);
+      for (const std::string& n : names)
+        intervals_.push_back(analysis::monitor_intervals(mine, {n, {n}}, r.threshold_frames * sc_.dt(), run_s));
+    }
+    if (!sc_.road_ahead.empty()) {
+      const auto road = std::find_if(aois_.begin(), aois_.end(), [&](const analysis::Aoi& a) { return a.name == sc_.road_ahead; });
+      if (road != aois_.end()) driving_.push_back(analysis::driving_criteria(mine, aois_, *road, 0.0, run_s));
+    }
+  }
+  // Achieved sampling rate: glances posted by monitoring (MonitorNet, LocomotionNet)
+  // that began in the trailing window, per second.
+  achieved_hz_.assign(load_.size(), 0.0);
+  for (std::size_t ag = 0; ag < sc_.agents.size(); ++ag) {
+    std::vector<double> starts;
+    for (const auto& f : fixations_)
+      if (f.agent == sc_.agents[ag].name && (f.source == "MonitorNet" || f.source == "LocomotionNet"))
+        starts.push_back(f.start_s);
+    std::sort(starts.begin(), starts.end());
+    std::size_t lo = 0, hi = 0;
+    for (std::size_t i = 0; i < load_.size(); ++i) {
+      if (load_[i].agent != static_cast<int>(ag)) continue;
+      const double t = load_[i].time_s;
+      while (hi < starts.size() && starts[hi] <= t) ++hi;
+      while (lo < hi && starts[lo] <= t - kAchievedWindow_s) ++lo;
+      const double span = std::min(kAchievedWindow_s, std::max(t, sc_.dt()));
+      achieved_hz_[i] = static_cast<double>(hi - lo) / span;
+    }
+  }
+}
+
+std::string RunStatistics::load_csv() const {
+  std::string s =
+      "frame,time_s,agent,intention_list_length,plist_length,active_nets,inflation_ms,demanded_rate_hz,"
+      "achieved_rate_hz\n";
+  for (std::size_t i = 0; i < load_.size(); ++i) {
+    const LoadRow& r = load_[i];
+    s += std::to_string(r.frame) + "," + num(r.time_s) + "," + sc_.agents[r.agent].name + "," +
+         std::to_string(r.intention) + "," + std::to_string(r.plist) + "," + std::to_string(r.active_nets) + "," +
+         num(r.inflation_ms, "%.1f") + "," + num(r.demanded_hz) + "," + num(achieved_hz_[i]) + "\n";
+  }
+  return s;
+}
+
+std::string RunStatistics::summary_json() const {
+  std::string j = "{\n  \"schema\": \"ava-summary-1\",\n  \"scenario\": " + jstr(sc_.path) +
+                  ",\n  \"run_s\": " + num(run_s_) + ",\n  \"critical_events\": [";
+  int unattended = 0;
+  for (std::size_t i = 0; i < critical_.size(); ++i) {
+    const auto& o = critical_[i];
+    unattended += !o.attended;
+    j += std::string(i ? "," : "") + "\n    {\"name\": " + jstr(o.name) + ", \"agent\": " + jstr(o.agent) +
+         ", \"onset_s\": " + num(o.onset_s) + ", \"deadline_s\": " + num(o.deadline_s) +
+         ", \"attended\": " + (o.attended ? "true" : "false") +
+         ", \"latency_ms\": " + (o.latency_ms ? num(*o.latency_ms, "%.1f") : std::string("null")) +
+         ", \"looked_at_instead\": [";
+    for (std::size_t k = 0; k < o.looked_at_instead.size(); ++k) j += (k ? ", " : "") + jstr(o.looked_at_instead[k]);
+    j += "]}";
+  }
+  j += std::string(critical_.empty() ? "" : "\n  ") + "],\n  \"critical_events_total\": " +
+       std::to_string(critical_.size()) + ",\n  \"critical_events_unattended\": " + std::to_string(unattended) +
+       ",\n  \"collisions\": [";
+  for (std::size_t i = 0; i < collisions_.size(); ++i)
+    j += std::string(i ? ", " : "") + "{\"agent\": " + jstr(collisions_[i].agent) + ", \"figure\": " +
+         jstr(collisions_[i].figure) + ", \"time_s\": " + num(collisions_[i].time_s) + "}";
+  j += "],\n  \"load\": {";
+  for (std::size_t ag = 0; ag < sc_.agents.size(); ++ag) {
+    double il = 0, pl = 0, dem = 0, ach = 0, infl = 0;
+    int peak = 0, n = 0;
+    for (std::size_t i = 0; i < load_.size(); ++i) {
+      if (load_[i].agent != static_cast<int>(ag)) continue;
+      il += load_[i].intention;
+      pl += load_[i].plist;
+      dem += load_[i].demanded_hz;
+      ach += achieved_hz_[i];
+      infl += load_[i].inflation_ms;
+      peak = std::max(peak, load_[i].intention + load_[i].plist);
+      ++n;
+    }
+    const double k = n ? 1.0 / n : 0.0;
+    j += std::string(ag ? "," : "") + "\n    " + jstr(sc_.agents[ag].name) + ": {\"mean_intention_list\": " +
+         num(il * k) + ", \"mean_plist\": " + num(pl * k) + ", \"peak_lists\": " + std::to_string(peak) +
+         ", \"mean_inflation_ms\": " + num(infl * k, "%.2f") + ", \"mean_demanded_rate_hz\": " + num(dem * k) +
+         ", \"mean_achieved_rate_hz\": " + num(ach * k) + "}";
+  }
+  j += "\n  },\n  \"aoi\": {";
+  // Looked-at AOIs only; aoi_metrics.csv has every one.
+  bool first = true;
+  for (const auto& m : metrics_) {
+    if (m.number_of_fixations == 0) continue;
+    j += std::string(first ? "" : ",") + "\n    " + jstr(m.agent + "/" + m.aoi) + ": {\"number_of_glances\": " +
+         std::to_string(m.number_of_glances) + ", \"glance_duration_mean_ms\": " + num(m.glance_duration_mean_ms, "%.1f") +
+         ", \"glance_duration_max_ms\": " + num(m.glance_duration_max_ms, "%.1f") +
+         ", \"total_glance_time_ms\": " + num(m.total_glance_time_ms, "%.1f") +
+         ", \"glance_frequency_hz\": " + num(m.glance_frequency_hz) +
+         ", \"time_to_first_glance_ms\": " + num(m.time_to_first_glance_ms, "%.1f") +
+         ", \"dwell_time_total_ms\": " + num(m.dwell_time_total_ms, "%.1f") +
+         ", \"number_of_fixations\": " + std::to_string(m.number_of_fixations) +
+         ", \"total_duration_of_fixations_ms\": " + num(m.total_duration_of_fixations_ms, "%.1f") +
+         ", \"number_of_visits\": " + std::to_string(m.number_of_visits) + "}";
+    first = false;
+  }
+  j += "\n  },\n  \"time_shares\": {";
+  for (std::size_t i = 0; i < shares_.size(); ++i) {
+    const auto& t = shares_[i];
+    j += std::string(i ? "," : "") + "\n    " + jstr(t.agent) + ": {\"saccade_share\": " + num(t.saccade_share);
+    for (const auto& [k, v] : t.level) j += ", " + jstr("level." + k) + ": " + num(v);
+    for (const auto& [k, v] : t.source) j += ", " + jstr("source." + k) + ": " + num(v);
+    j += "}";
+  }
+  j += "\n  },\n  \"monitoring\": [";
+  for (std::size_t i = 0; i < intervals_.size(); ++i) {
+    const auto& v = intervals_[i];
+    j += std::string(i ? "," : "") + "\n    {\"agent\": " + jstr(v.agent) + ", \"site\": " + jstr(v.aoi) +
+         ", \"threshold_s\": " + num(v.threshold_s) + ", \"intervals\": " + std::to_string(v.count) +
+         ", \"mean_interval_s\": " + num(v.mean_s) + ", \"max_interval_s\": " + num(v.max_s) +
+         ", \"share_over_threshold\": " + num(v.share_over_threshold) + "}";
+  }
+  j += std::string(intervals_.empty() ? "" : "\n  ") + "],\n  \"driving\": [";
+  for (std::size_t i = 0; i < driving_.size(); ++i) {
+    const auto& d = driving_[i];
+    j += std::string(i ? ", " : "") + "{\"agent\": " + jstr(d.agent) + ", \"road_ahead\": " + jstr(d.road) +
+         ", \"longest_off_road_glance_s\": " + num(d.longest_off_road_glance_s) +
+         ", \"share_long_off_road_glances\": " + num(d.share_long_off_road_glances) +
+         ", \"total_eyes_off_road_s\": " + num(d.total_eyes_off_road_s) + ", \"pass\": " + (d.pass() ? "true" : "false") + "}";
+  }
+  j += "]\n}\n";
+  return j;
+}
+
+std::vector<std::pair<std::string, std::string>> RunStatistics::files() const {
+  std::vector<std::pair<std::string, std::string>> f = analysis_files_;
+  f.emplace_back("load.csv", load_csv());
+  f.emplace_back("critical_events.csv", analysis::critical_events_csv(critical_, collisions_));
+  f.emplace_back("summary.json", summary_json());
+  return f;
+}
+
+std::string RunStatistics::table() const {
+  std::string t = "agent        aoi                        glances  dwell_ms\n";
+  for (const auto& m : metrics_) {
+    if (m.number_of_glances == 0) continue;
+    char b[160];
+    std::snprintf(b, sizeof b, "%-12s %-26s %7d  %8.0f\n", m.agent.c_str(), m.aoi.c_str(), m.number_of_glances,
+                  m.dwell_time_total_ms);
+    t += b;
+  }
+  if (!critical_.empty() || !collisions_.empty()) {
+    t += "critical event         agent        onset_s  verdict     latency_ms\n";
+    for (const auto& o : critical_) {
+      char b[160];
+      std::snprintf(b, sizeof b, "%-22s %-12s %7.2f  %-10s  %s\n", o.name.c_str(), o.agent.c_str(), o.onset_s,
+                    o.attended ? "attended" : "UNATTENDED", o.latency_ms ? num(*o.latency_ms, "%.0f").c_str() : "-");
+      t += b;
+    }
+    for (const auto& c : collisions_) {
+      char b[160];
+      std::snprintf(b, sizeof b, "collision with %-9s %-12s %7.2f  FAILURE\n", c.figure.c_str(), c.agent.c_str(), c.time_s);
+      t += b;
+    }
+  }
+  return t;
+}
+
+void write_files_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> tmp;
+  try {
+    for (const auto& [name, text] : files) {
+      const fs::path p = fs::path(dir) / ("." + name + ".tmp-ava");
+      std::FILE* f = std::fopen(p.c_str(), "wb");
+      if (!f) throw std::runtime_error("cannot write " + p.string() + ": " + std::strerror(errno));
+      tmp.push_back(p);
+      const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+      if (std::fclose(f) != 0 || !ok) throw std::runtime_error("cannot write " + p.string());
+    }
+  } catch (...) {
+    std::error_code ec;
+    for (const auto& p : tmp) fs::remove(p, ec);
+    throw;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) fs::rename(tmp[i], fs::path(dir) / files[i].first);
+}
+
+}  // namespace ava::reports

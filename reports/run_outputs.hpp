@@ -1,0 +1,67 @@
+// Turns a run into the statistics files next to its logs (issue 4):
+// aoi_metrics.csv, glances.csv, transitions.csv, load.csv, critical_events.csv
+// and summary.json, plus a short table for the terminal. Collects what it needs
+// from each frame's log while the run goes, then writes everything atomically
+// (temporary names, then renames) at commit.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "analysis/aoi.hpp"
+#include "analysis/critical.hpp"
+#include "analysis/glances.hpp"
+#include "analysis/log.hpp"
+#include "sim/scenario.hpp"
+#include "sim/step.hpp"
+
+namespace ava::reports {
+
+struct LoadRow {
+  std::int64_t frame = 0;
+  double time_s = 0.0;
+  int agent = 0;
+  int intention = 0, plist = 0, active_nets = 0;
+  double inflation_ms = 0.0;
+  double demanded_hz = 0.0;
+};
+
+class RunStatistics {
+ public:
+  explicit RunStatistics(const Scenario& sc);
+  void on_frame(const FrameLog& log);
+  /// Computes every statistic; call after the run.
+  void finish(double run_s);
+
+  /// File name -> contents, deterministic.
+  std::vector<std::pair<std::string, std::string>> files() const;
+  /// The short terminal table: per AOI glances and dwell, per critical event attended or not.
+  std::string table() const;
+
+  const std::vector<analysis::CriticalOutcome>& critical() const { return critical_; }
+  const std::vector<analysis::Collision>& collisions() const { return collisions_; }
+  const std::vector<analysis::AoiMetrics>& aoi_metrics() const { return metrics_; }
+
+ private:
+  std::vector<std::string> expand(const std::vector<std::string>& names) const;
+  std::string load_csv() const;
+  std::string summary_json() const;
+  const Scenario& sc_;
+  std::vector<analysis::Fixation> fixations_;
+  std::vector<analysis::EventOnset> onsets_;
+  std::vector<analysis::Collision> collisions_;
+  std::vector<LoadRow> load_;
+  std::vector<analysis::CriticalOutcome> critical_;
+  std::vector<double> achieved_hz_;  ///< per load row
+  double run_s_ = 0.0;
+  std::vector<analysis::Aoi> aois_;
+  std::vector<analysis::AoiMetrics> metrics_;
+  std::vector<analysis::TimeShares> shares_;
+  std::vector<analysis::IntervalStats> intervals_;
+  std::vector<analysis::DrivingCriteria> driving_;
+  std::vector<std::pair<std::string, std::string>> analysis_files_;
+};
+
+/// Writes `files` into `dir` under temporary names, then renames them all.
+void write_files_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);
+
+}  // namespace ava::reports
