@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 #include "analysis/csv_out.hpp"
@@ -278,6 +279,88 @@ std::string RunStatistics::table() const {
     }
   }
   return t;
+}
+
+std::map<std::string, double> RunStatistics::metrics() const {
+  std::map<std::string, double> m;
+  for (const auto& a : metrics_) {
+    const std::string k = "aoi." + a.agent + "." + a.aoi + ".";
+    m[k + "number_of_glances"] = a.number_of_glances;
+    m[k + "glance_duration_mean_ms"] = a.glance_duration_mean_ms;
+    m[k + "glance_duration_max_ms"] = a.glance_duration_max_ms;
+    m[k + "total_glance_time_ms"] = a.total_glance_time_ms;
+    m[k + "glance_frequency_hz"] = a.glance_frequency_hz;
+    m[k + "time_to_first_glance_ms"] = a.time_to_first_glance_ms;
+    m[k + "dwell_time_total_ms"] = a.dwell_time_total_ms;
+    m[k + "number_of_fixations"] = a.number_of_fixations;
+    m[k + "total_duration_of_fixations_ms"] = a.total_duration_of_fixations_ms;
+    m[k + "average_duration_of_fixations_ms"] = a.average_duration_of_fixations_ms;
+    m[k + "time_to_first_fixation_ms"] = a.time_to_first_fixation_ms;
+    m[k + "duration_of_first_fixation_ms"] = a.duration_of_first_fixation_ms;
+    m[k + "number_of_visits"] = a.number_of_visits;
+    m[k + "total_duration_of_visits_ms"] = a.total_duration_of_visits_ms;
+    m[k + "number_of_revisits"] = a.number_of_revisits;
+  }
+  for (const auto& t : shares_) {
+    const std::string k = "shares." + t.agent + ".";
+    m[k + "saccade_share"] = t.saccade_share;
+    for (const auto& [n, v] : t.level) m[k + "level." + n] = v;
+    for (const auto& [n, v] : t.source) m[k + "source." + n] = v;
+  }
+  for (const auto& v : intervals_) {
+    const std::string k = "monitor." + v.agent + "." + v.aoi + ".";
+    m[k + "mean_interval_s"] = v.mean_s;
+    m[k + "max_interval_s"] = v.max_s;
+    m[k + "share_over_threshold"] = v.share_over_threshold;
+  }
+  for (std::size_t ag = 0; ag < sc_.agents.size(); ++ag) {
+    double il = 0, pl = 0, dem = 0, ach = 0, infl = 0;
+    int peak = 0, n = 0;
+    for (std::size_t i = 0; i < load_.size(); ++i) {
+      if (load_[i].agent != static_cast<int>(ag)) continue;
+      il += load_[i].intention;
+      pl += load_[i].plist;
+      dem += load_[i].demanded_hz;
+      ach += achieved_hz_[i];
+      infl += load_[i].inflation_ms;
+      peak = std::max(peak, load_[i].intention + load_[i].plist);
+      ++n;
+    }
+    const double k1 = n ? 1.0 / n : 0.0;
+    const std::string k = "load." + sc_.agents[ag].name + ".";
+    m[k + "mean_intention_list"] = il * k1;
+    m[k + "mean_plist"] = pl * k1;
+    m[k + "peak_lists"] = peak;
+    m[k + "mean_inflation_ms"] = infl * k1;
+    m[k + "mean_demanded_rate_hz"] = dem * k1;
+    m[k + "mean_achieved_rate_hz"] = ach * k1;
+  }
+  for (const auto& d : driving_) {
+    const std::string k = "driving." + d.agent + ".";
+    m[k + "longest_off_road_glance_s"] = d.longest_off_road_glance_s;
+    m[k + "share_long_off_road_glances"] = d.share_long_off_road_glances;
+    m[k + "total_eyes_off_road_s"] = d.total_eyes_off_road_s;
+    m[k + "pass"] = d.pass() ? 1.0 : 0.0;
+  }
+  int unattended = 0;
+  for (const CriticalEvent& e : sc_.critical_events) {
+    m["critical_events." + e.name + ".unattended"] = 0.0;
+    m["critical_events." + e.name + ".latency_ms"] = std::numeric_limits<double>::quiet_NaN();
+  }
+  std::map<std::string, bool> seen_first;
+  for (const auto& o : critical_) {
+    unattended += !o.attended;
+    if (!o.attended) m["critical_events." + o.name + ".unattended"] = 1.0;
+    if (!seen_first[o.name]) {
+      seen_first[o.name] = true;
+      m["critical_events." + o.name + ".latency_ms"] =
+          o.latency_ms ? *o.latency_ms : std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  m["critical_events.total"] = static_cast<double>(critical_.size());
+  m["critical_events.unattended"] = unattended;
+  m["collisions.total"] = static_cast<double>(collisions_.size());
+  return m;
 }
 
 void write_files_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {

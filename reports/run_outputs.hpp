@@ -4,6 +4,7 @@
 // from each frame's log while the run goes, then writes everything atomically
 // (temporary names, then renames) at commit.
 #pragma once
+#include <map>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,18 @@ class RunStatistics {
   std::vector<std::pair<std::string, std::string>> files() const;
   /// The short terminal table: per AOI glances and dwell, per critical event attended or not.
   std::string table() const;
+
+  /// Every scalar metric by name, for expectations and Monte Carlo summaries:
+  ///   aoi.AGENT.AOI.<aoi_metrics.csv column>        (e.g. aoi.stanley.traffic_light.glance_frequency_hz)
+  ///   shares.AGENT.level.<level>, shares.AGENT.source.<net>, shares.AGENT.saccade_share
+  ///   monitor.AGENT.SITE.{mean_interval_s,max_interval_s,share_over_threshold}
+  ///   load.AGENT.{mean_intention_list,mean_plist,peak_lists,mean_inflation_ms,mean_demanded_rate_hz,mean_achieved_rate_hz}
+  ///   driving.AGENT.{longest_off_road_glance_s,share_long_off_road_glances,total_eyes_off_road_s,pass}
+  ///   critical_events.total, critical_events.unattended, critical_events.EVENT.unattended (0/1 per run:
+  ///   1 when any onset of it went unattended), critical_events.EVENT.latency_ms (first onset; NaN if unattended)
+  ///   collisions.total
+  /// NaN marks a metric with no value in this run (an AOI never looked at).
+  std::map<std::string, double> metrics() const;
 
   const std::vector<analysis::CriticalOutcome>& critical() const { return critical_; }
   const std::vector<analysis::Collision>& collisions() const { return collisions_; }
