@@ -1,5 +1,7 @@
 add_executable(bench_step bench_step.cpp)
 target_link_libraries(bench_step PRIVATE ava_sim benchmark::benchmark)
+add_executable(bench_analysis bench_analysis.cpp)
+target_link_libraries(bench_analysis PRIVATE ava_reports ava_analysis ava_sim benchmark::benchmark)
 
 # OpenCV's saliency is a comparison for this benchmark only; ava never links it.
 find_package(OpenCV QUIET COMPONENTS core imgproc saliency)
