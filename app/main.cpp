@@ -16,7 +16,9 @@
 #include "sim/conspicuity.hpp"
 #include "sim/loader.hpp"
 #include "sim/output.hpp"
+#include "reports/expectations.hpp"
 #include "reports/run_outputs.hpp"
+#include "app/run_monte_carlo.hpp"
 #include "sim/run.hpp"
 #include "viz/osmesa_fov.hpp"
 #include "viz/png.hpp"
@@ -31,7 +33,9 @@ constexpr int kExitInternal = 3;
 
 const char* kUsage =
     "usage: ava run SCENARIO --out DIR [--seed N] [--quiet] [--snapshots] [--object-contrast]\n"
+    "               [--runs N [--jobs J] [--set PATH=V1,V2,...] [--keep-runs]]\n"
     "       ava validate SCENARIO\n"
+    "       ava check SCENARIO --expect FILE [--junit OUT.xml] [--seed N] [--object-contrast]\n"
     "       ava --help | --version\n"
     "\n"
     "Predicts where the agents of SCENARIO look while doing their tasks.\n"
@@ -42,6 +46,10 @@ const char* kUsage =
     "             transitions.csv, load.csv, critical_events.csv, summary.json);\n"
     "             prints per AOI glances and dwell, per critical event the verdict\n"
     "  validate   load and check SCENARIO only; prints what it holds\n"
+    "  check      run SCENARIO once (no files written) and hold its metrics against\n"
+    "             the expectations FILE; one PASS/FAIL line each, then\n"
+    "             'N passed, M failed'; exit 1 when any fails. --junit writes\n"
+    "             OUT.xml (JUnit) as well\n"
     "\n"
     "options:\n"
     "  --out DIR  output folder (created if missing; files are replaced only when\n"
@@ -53,6 +61,13 @@ const char* kUsage =
     "             AGENT_fFRAME_view.png, _conspicuity.png and _points.png\n"
     "  --object-contrast  spontaneous looking by object-level colour contrast\n"
     "             instead of the rendered snapshot (faster, coarser)\n"
+    "  --runs N   Monte Carlo: seeds S..S+N-1 (S from --seed or settings.seed);\n"
+    "             writes DIR/monte_carlo.csv and monte_carlo.json (per metric mean,\n"
+    "             sd, 95% interval; per critical event P(unattended), Wilson interval)\n"
+    "  --jobs J   run the seeds on J threads (default 1; same bytes whatever J)\n"
+    "  --set PATH=V1,V2,...  sweep: N runs per value of the scenario field PATH\n"
+    "             (agents.stanley.distractibility=0.1,0.3,0.5)\n"
+    "  --keep-runs  with --runs/--set, also each run's files in DIR/runs/seed_S/\n"
     "\n"
     "exit codes: 0 done, 1 a check failed, 2 bad input or usage, 3 internal error\n";
 
@@ -94,14 +109,23 @@ int cmd_run(const std::vector<std::string>& args) {
   std::optional<std::string> scenario, out;
   std::optional<std::uint64_t> seed;
   bool quiet = false, snapshots = false, object_contrast = false;
+  ava::app::MonteCarloArgs mc;  // --runs / --jobs / --set / --keep-runs
+  bool monte_carlo = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (a == "--out" || a == "--seed") {
+    if (a == "--out" || a == "--seed" || a == "--runs" || a == "--jobs" || a == "--set") {
       if (i + 1 >= args.size()) return usage_error(a + " needs a value");
       const std::string& v = args[++i];
       if (v.rfind("--", 0) == 0) return usage_error(a + " needs a value, got option '" + v + "'");
       if (a == "--out") {
         out = v;
+      } else if (a == "--runs" || a == "--jobs") {
+        const auto n = parse_seed(v);
+        if (!n || *n < 1 || *n > 1000000) return usage_error(a + " expects an integer from 1 to 1000000, got '" + v + "'");
+        (a == "--runs" ? mc.runs : mc.jobs) = static_cast<int>(*n);
+      } else if (a == "--set") {
+        if (mc.set) return usage_error("--set may be given once");
+        mc.set = v;
       } else if (!(seed = parse_seed(v))) {
         return usage_error("--seed expects a non-negative integer, got '" + v + "'");
       }
@@ -111,6 +135,8 @@ int cmd_run(const std::vector<std::string>& args) {
       snapshots = true;
     } else if (a == "--object-contrast") {
       object_contrast = true;
+    } else if (a == "--keep-runs") {
+      mc.keep_runs = true;
     } else if (a.rfind("--", 0) == 0) {
       return usage_error("unknown option '" + a + "'");
     } else if (!scenario) {
@@ -120,6 +146,18 @@ int cmd_run(const std::vector<std::string>& args) {
     }
   }
   if (!scenario) return usage_error("run needs a SCENARIO");
+  monte_carlo = mc.runs > 1 || mc.set.has_value();
+  if (!monte_carlo && (mc.keep_runs || mc.jobs != 1)) return usage_error("--jobs and --keep-runs need --runs N or --set");
+  if (monte_carlo) {
+    if (snapshots) return usage_error("--snapshots is for a single run, not --runs/--set");
+    if (!out) return usage_error("run needs --out DIR");
+    mc.scenario = *scenario;
+    mc.out = *out;
+    mc.seed = seed;
+    mc.quiet = quiet;
+    mc.object_contrast = object_contrast;
+    return ava::app::run_monte_carlo_command(mc);
+  }
   if (snapshots && object_contrast) return usage_error("--snapshots needs the rendered snapshot, not --object-contrast");
   if (!out) return usage_error("run needs --out DIR");
   ava::Scenario sc;
@@ -195,6 +233,84 @@ int cmd_run(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
+// `ava check`: one run, no files, its metrics held against expectations.
+int cmd_check(const std::vector<std::string>& args) {
+  std::optional<std::string> scenario, expect, junit;
+  std::optional<std::uint64_t> seed;
+  bool object_contrast = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--expect" || a == "--junit" || a == "--seed") {
+      if (i + 1 >= args.size()) return usage_error(a + " needs a value");
+      const std::string& v = args[++i];
+      if (v.rfind("--", 0) == 0) return usage_error(a + " needs a value, got option '" + v + "'");
+      if (a == "--expect") expect = v;
+      else if (a == "--junit") junit = v;
+      else if (!(seed = parse_seed(v))) return usage_error("--seed expects a non-negative integer, got '" + v + "'");
+    } else if (a == "--object-contrast") {
+      object_contrast = true;
+    } else if (a.rfind("--", 0) == 0) {
+      return usage_error("unknown option '" + a + "'");
+    } else if (!scenario) {
+      scenario = a;
+    } else {
+      return usage_error("unexpected argument '" + a + "'");
+    }
+  }
+  if (!scenario) return usage_error("check needs a SCENARIO");
+  if (!expect) return usage_error("check needs --expect FILE");
+  ava::Scenario sc;
+  ava::reports::Expectations ex;
+  try {
+    sc = ava::load_scenario(*scenario);
+    ex = ava::reports::load_expectations(*expect);
+  } catch (const ava::ScenarioError& e) {
+    return report(e);
+  } catch (const ava::reports::ExpectationError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
+  std::vector<ava::reports::CheckResult> results;
+  try {
+    std::unique_ptr<ava::viz::OsmesaFieldOfView> fov;
+    if (!object_contrast) {
+      try {
+        fov = std::make_unique<ava::viz::OsmesaFieldOfView>(sc, ava::viz::SnapshotSink{});
+      } catch (const ava::viz::MeshError& e) {
+        std::cerr << sc.path << ": " << e.what() << "\n";
+        return kExitBadInput;
+      }
+    }
+    ava::reports::RunStatistics stats(sc);
+    const std::uint64_t run_seed = seed ? *seed : ex.seed.value_or(sc.settings.seed);
+    const ava::SimState st = ava::run_scenario(sc, run_seed, fov.get(),
+                                               [&](const ava::SimState&, const ava::FrameLog& log) { stats.on_frame(log); });
+    stats.finish(st.time_s);
+    results = ava::reports::check_expectations(ex, stats.metrics());
+  } catch (const ava::reports::ExpectationError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "ava: check failed: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  bool all = true;
+  for (const auto& r : results) {
+    std::cout << ava::reports::format_result(r) << "\n";
+    all = all && r.pass;
+  }
+  std::cout << ava::reports::format_summary(results) << "\n";
+  if (junit) {
+    try {
+      ava::reports::write_file_atomically(*junit, ava::reports::junit_xml("ava check " + *scenario, results));
+    } catch (const std::exception& e) {
+      std::cerr << "ava: --junit: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  return all ? kExitOk : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -212,5 +328,6 @@ int main(int argc, char** argv) {
   }
   if (cmd == "run") return cmd_run(args);
   if (cmd == "validate") return cmd_validate(args);
+  if (cmd == "check") return cmd_check(args);
   return usage_error("unknown command '" + cmd + "'");
 }

@@ -1,4 +1,8 @@
 # ava_reports: turns a run into its statistics files (and, with issue 5, the report).
-add_library(ava_reports STATIC run_outputs.cpp)
+add_library(ava_reports STATIC run_outputs.cpp expectations.cpp monte_carlo.cpp sweep.cpp)
 target_include_directories(ava_reports PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ava_reports PUBLIC ava_analysis ava_sim)
+# yaml-cpp: the --set sweeps edit the scenario YAML (sweep.cpp); expectations.cpp may read YAML too.
+target_link_libraries(ava_reports PRIVATE yaml-cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(ava_reports PUBLIC Threads::Threads)

@@ -285,7 +285,8 @@ TEST_F(Cli, ValidateRoadCrossing) {
 TEST_F(Cli, EveryShippedScenarioValidates) {
   std::vector<std::string> shipped;
   for (const auto& e : fs::directory_iterator(kSource / "scenarios"))
-    if (e.path().extension() == ".yaml") shipped.push_back("scenarios/" + e.path().filename().string());
+    if (e.path().extension() == ".yaml" && !e.path().stem().string().ends_with(".expect"))  // not expectations
+      shipped.push_back("scenarios/" + e.path().filename().string());
   std::sort(shipped.begin(), shipped.end());
   for (const char* named : {"road_crossing", "box_reach", "ice_cream_search", "park_walk"})
     EXPECT_NE(std::find(shipped.begin(), shipped.end(), "scenarios/" + std::string(named) + ".yaml"), shipped.end())

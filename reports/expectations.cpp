@@ -1,0 +1,306 @@
+#include "reports/expectations.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <system_error>
+#include <unistd.h>
+
+namespace ava::reports {
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const YAML::Mark& m, const std::string& msg) {
+  const int line = m.line < 0 ? 1 : m.line + 1, col = m.column < 0 ? 1 : m.column + 1;
+  throw ExpectationError(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + msg);
+}
+
+/// A plain YAML number (not quoted, finite).
+std::optional<double> number(const YAML::Node& n) {
+  if (!n.IsScalar() || n.Tag() == "!") return std::nullopt;  // "!" marks a quoted scalar
+  const std::string& s = n.Scalar();
+  if (s.empty()) return std::nullopt;
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (*end || errno == ERANGE || !std::isfinite(v)) return std::nullopt;
+  // strtod also takes hex and "infinity"; YAML numbers are decimal.
+  if (s.find_first_not_of("+-0123456789.eE") != std::string::npos) return std::nullopt;
+  return v;
+}
+
+std::string show(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list of " + std::to_string(n.size());
+  if (n.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+double bound(const std::string& path, const YAML::Node& n, const std::string& what) {
+  const auto v = number(n);
+  if (!v) fail(path, n.Mark(), what + " must be a number, got " + show(n));
+  return *v;
+}
+
+Expectation parse_one(const std::string& path, const std::string& name, const YAML::Node& key, const YAML::Node& v) {
+  Expectation e;
+  e.metric = name;
+  e.line = key.Mark().line + 1;
+  e.column = key.Mark().column + 1;
+  const std::string where = "expectation of " + name;
+  if (!v.IsDefined() || v.IsNull()) {
+    e.kind = Expectation::Kind::None;
+  } else if (v.IsSequence()) {
+    if (v.size() != 2)
+      fail(path, v.Mark(), where + ": an interval is [lo, hi], got a list of " + std::to_string(v.size()));
+    e.kind = Expectation::Kind::Interval;
+    e.lo = bound(path, v[0], "lower bound of " + name);
+    e.hi = bound(path, v[1], "upper bound of " + name);
+    if (*e.lo > *e.hi)
+      fail(path, v.Mark(), where + ": interval [" + format_number(*e.lo) + ", " + format_number(*e.hi) +
+                               "] has lo > hi");
+  } else if (v.IsMap()) {
+    e.kind = Expectation::Kind::Bounds;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      const std::string k = it->first.IsScalar() ? it->first.Scalar() : "";
+      if (k == "min" && !e.lo) {
+        e.lo = bound(path, it->second, "min of " + name);
+      } else if (k == "max" && !e.hi) {
+        e.hi = bound(path, it->second, "max of " + name);
+      } else if (k == "min" || k == "max") {
+        fail(path, it->first.Mark(), where + ": '" + k + "' given twice");
+      } else {
+        fail(path, it->first.Mark(), where + ": bounds take 'min' and/or 'max', got " + show(it->first));
+      }
+    }
+    if (!e.lo && !e.hi) fail(path, v.Mark(), where + ": bounds need 'min' and/or 'max'");
+    if (e.lo && e.hi && *e.lo > *e.hi)
+      fail(path, v.Mark(), where + ": min " + format_number(*e.lo) + " > max " + format_number(*e.hi));
+  } else {
+    const auto x = number(v);
+    if (!x)
+      fail(path, v.Mark(),
+           where + ": expected a number, [lo, hi], {min: .., max: ..} or null, got " + show(v));
+    e.kind = Expectation::Kind::Exact;
+    e.lo = e.hi = *x;
+  }
+  return e;
+}
+
+bool exact_equal(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b)); }
+
+std::string xml_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      case '\'': o += "&apos;"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') o += '?';
+        else o += c;
+    }
+  }
+  return o;
+}
+
+}  // namespace
+
+std::string format_number(double v) {
+  if (std::isnan(v)) return "none";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+std::string Expectation::describe() const {
+  switch (kind) {
+    case Kind::None: return "none";
+    case Kind::Exact: return "== " + format_number(*lo);
+    case Kind::Interval: return "[" + format_number(*lo) + ", " + format_number(*hi) + "]";
+    case Kind::Bounds:
+      if (lo && hi) return "[" + format_number(*lo) + ", " + format_number(*hi) + "]";
+      return lo ? ">= " + format_number(*lo) : "<= " + format_number(*hi);
+  }
+  return "";
+}
+
+Expectations parse_expectations(const std::string& text, const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    fail(path, e.mark, e.msg);
+  }
+  if (!root.IsMap()) fail(path, root.Mark(), "expected a mapping with 'ava_expectations: 1' and 'expect'");
+  Expectations ex;
+  ex.path = path;
+  bool version = false, expect = false;
+  std::set<std::string> seen;
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const YAML::Node& k = it->first;
+    const YAML::Node& v = it->second;
+    const std::string key = k.IsScalar() ? k.Scalar() : "";
+    if (!seen.insert(key).second) fail(path, k.Mark(), "'" + key + "' given twice");
+    if (key == "ava_expectations") {
+      const auto n = number(v);
+      if (!n || *n != 1.0)
+        fail(path, v.Mark(), "ava_expectations: expected version 1, got " + show(v));
+      version = true;
+    } else if (key == "scenario") {
+      if (!v.IsScalar()) fail(path, v.Mark(), "scenario: expected a file name, got " + show(v));
+      ex.scenario = v.Scalar();
+    } else if (key == "seed") {
+      const std::string s = v.IsScalar() ? v.Scalar() : "";
+      if (s.empty() || s.size() > 20 || s.find_first_not_of("0123456789") != std::string::npos || v.Tag() == "!")
+        fail(path, v.Mark(), "seed: expected a non-negative integer, got " + show(v));
+      errno = 0;
+      const unsigned long long n = std::strtoull(s.c_str(), nullptr, 10);
+      if (errno == ERANGE) fail(path, v.Mark(), "seed: out of range");
+      ex.seed = n;
+    } else if (key == "expect") {
+      expect = true;
+      if (!v.IsMap() || v.size() == 0)
+        fail(path, v.Mark(), "expect: expected a mapping of metric names to bounds, got " + show(v));
+      std::set<std::string> names;
+      for (auto m = v.begin(); m != v.end(); ++m) {
+        if (!m->first.IsScalar() || m->first.Scalar().empty())
+          fail(path, m->first.Mark(), "expect: expected a metric name, got " + show(m->first));
+        const std::string name = m->first.Scalar();
+        if (!names.insert(name).second) fail(path, m->first.Mark(), "expect: metric '" + name + "' given twice");
+        ex.expect.push_back(parse_one(path, name, m->first, m->second));
+      }
+    } else {
+      fail(path, k.Mark(), "unknown key " + show(k) + " (expected ava_expectations, scenario, seed, expect)");
+    }
+  }
+  if (!version) fail(path, root.Mark(), "missing 'ava_expectations: 1'");
+  if (!expect) fail(path, root.Mark(), "missing 'expect'");
+  return ex;
+}
+
+Expectations load_expectations(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ExpectationError(path + ":1:1: is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ExpectationError(path + ":1:1: cannot read the file: " + std::strerror(errno));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return parse_expectations(s.str(), path);
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::vector<CheckResult> check_expectations(const Expectations& ex, const std::map<std::string, double>& metrics) {
+  // Every name first: an unknown one is bad input, not a failed check.
+  for (const Expectation& e : ex.expect) {
+    if (metrics.count(e.metric)) continue;
+    std::vector<std::pair<std::size_t, std::string>> close;
+    for (const auto& [name, v] : metrics) close.emplace_back(edit_distance(e.metric, name), name);
+    std::sort(close.begin(), close.end());
+    const std::size_t limit = std::max<std::size_t>(3, e.metric.size() / 3);
+    std::string msg = "unknown metric '" + e.metric + "'";
+    std::string list;
+    for (std::size_t i = 0; i < close.size() && i < 3 && close[i].first <= limit; ++i)
+      list += (list.empty() ? "" : ", ") + close[i].second;
+    if (!list.empty()) msg += "; did you mean " + list + "?";
+    else msg += " (the run has " + std::to_string(metrics.size()) + " metrics: aoi.*, shares.*, monitor.*, load.*, "
+                "driving.*, critical_events.*, collisions.total)";
+    throw ExpectationError(ex.path + ":" + std::to_string(e.line) + ":" + std::to_string(e.column) + ": " + msg);
+  }
+  std::vector<CheckResult> out;
+  for (const Expectation& e : ex.expect) {
+    CheckResult r;
+    r.metric = e.metric;
+    r.measured = metrics.at(e.metric);
+    r.expected = e.describe();
+    const double m = r.measured;
+    std::string op;
+    switch (e.kind) {
+      case Expectation::Kind::None: r.pass = std::isnan(m); op = "not"; break;
+      case Expectation::Kind::Exact: r.pass = !std::isnan(m) && exact_equal(m, *e.lo); op = "not"; break;
+      case Expectation::Kind::Interval:
+        r.pass = !std::isnan(m) && m >= *e.lo && m <= *e.hi;
+        op = "not in";
+        break;
+      case Expectation::Kind::Bounds:
+        r.pass = !std::isnan(m) && (!e.lo || m >= *e.lo) && (!e.hi || m <= *e.hi);
+        op = e.lo && e.hi ? "not in" : "not";
+        break;
+    }
+    if (!r.pass) r.message = "measured " + format_number(m) + " " + op + " " + r.expected;
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::string format_result(const CheckResult& r) {
+  return std::string(r.pass ? "PASS" : "FAIL") + "  " + r.metric + "  measured " + format_number(r.measured) +
+         "  expected " + r.expected;
+}
+
+std::string format_summary(const std::vector<CheckResult>& results) {
+  const auto failed = std::count_if(results.begin(), results.end(), [](const CheckResult& r) { return !r.pass; });
+  return std::to_string(results.size() - failed) + " passed, " + std::to_string(failed) + " failed";
+}
+
+std::string junit_xml(const std::string& suite, const std::vector<CheckResult>& results) {
+  const auto failed = std::count_if(results.begin(), results.end(), [](const CheckResult& r) { return !r.pass; });
+  const std::string counts =
+      " tests=\"" + std::to_string(results.size()) + "\" failures=\"" + std::to_string(failed) + "\"";
+  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites" + counts + ">\n";
+  x += "  <testsuite name=\"" + xml_escape(suite) + "\"" + counts + " errors=\"0\">\n";
+  for (const CheckResult& r : results) {
+    x += "    <testcase name=\"" + xml_escape(r.metric) + "\" classname=\"ava.check\" time=\"0\"";
+    if (r.pass) {
+      x += "/>\n";
+    } else {
+      x += ">\n      <failure message=\"" + xml_escape(r.message) + "\"/>\n    </testcase>\n";
+    }
+  }
+  x += "  </testsuite>\n</testsuites>\n";
+  return x;
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error("cannot write " + path);
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error("cannot write " + path + ": " + ec.message());
+  }
+}
+
+}  // namespace ava::reports

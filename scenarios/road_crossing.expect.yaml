@@ -1,0 +1,20 @@
+# Regression expectations for road_crossing.yaml at its default seed, with the
+# rendered (OSMesa) field of view: `ava check scenarios/road_crossing.yaml
+# --expect scenarios/road_crossing.expect.yaml`. Measured at writing: yellow
+# lamp 2 glances, car 2, demanded rate 0.634 Hz, peak lists 4.
+ava_expectations: 1
+scenario: road_crossing.yaml
+expect:
+  aoi.stanley.traffic_light.yellow.number_of_glances: {min: 2}
+  aoi.stanley.traffic_light.yellow.time_to_first_glance_ms: {max: 1000}
+  aoi.stanley.car.number_of_glances: {min: 1}
+  aoi.stanley.road.right.number_of_glances: {min: 1}
+  aoi.stanley.table.number_of_glances: {min: 1}
+  critical_events.total: 1
+  critical_events.unattended: 0
+  critical_events.car_close.latency_ms: [0, 500]
+  collisions.total: 0
+  load.stanley.mean_demanded_rate_hz: [0.507, 0.760]    # 0.634 +- 20 %
+  load.stanley.peak_lists: {max: 6}
+  monitor.stanley.traffic_light.yellow.max_interval_s: {max: 4.5}
+  shares.stanley.level.spontaneous: [0.25, 0.6]

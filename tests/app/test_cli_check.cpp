@@ -1,0 +1,200 @@
+// End-to-end tests of `ava check` (regression expectations): the built
+// executable runs as a child process (no DISPLAY, stdin from /dev/null,
+// stdout and stderr into files). Helpers copied from test_cli.cpp.
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource = AVA_SOURCE_DIR;
+const fs::path kAva = fs::path(AVA_BINARY_DIR) / "app" / "ava";
+const std::string kRoad = "scenarios/road_crossing.yaml";  // relative to kSource, the children's cwd
+
+struct Result {
+  int status = -1;  ///< exit code, or -1 when the child did not exit normally
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void spit(const fs::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary);
+  out << bytes;
+}
+
+bool has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+
+class CliCheck : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    tmp_ = fs::temp_directory_path() / ("ava_test_cli_check_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_ / ".io");
+    ASSERT_TRUE(fs::exists(kAva)) << kAva << " is missing: build the 'ava' target first";
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(tmp_, ec);
+  }
+
+  /// Runs `ava args...` in `cwd` (default: the source folder) and waits for it.
+  Result ava(const std::vector<std::string>& args, const fs::path& cwd = kSource) {
+    const std::string n = std::to_string(++runs_);
+    const std::string out_path = (tmp_ / ".io" / (n + ".out")).string();
+    const std::string err_path = (tmp_ / ".io" / (n + ".err")).string();
+    // Everything the child needs is built before fork.
+    std::vector<std::string> argv_s{kAva.string()};
+    argv_s.insert(argv_s.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    std::vector<char*> envp;
+    for (char** e = environ; *e; ++e)
+      if (std::strncmp(*e, "DISPLAY=", 8) != 0) envp.push_back(*e);
+    envp.push_back(nullptr);
+    const std::string dir = cwd.string();
+
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      const int in = ::open("/dev/null", O_RDONLY);
+      const int o = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int e = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (in < 0 || o < 0 || e < 0 || ::dup2(in, 0) < 0 || ::dup2(o, 1) < 0 || ::dup2(e, 2) < 0 ||
+          ::chdir(dir.c_str()) != 0)
+        ::_exit(126);
+      ::execve(argv[0], argv.data(), envp.data());
+      ::_exit(127);
+    }
+    Result r;
+    if (pid < 0) {
+      ADD_FAILURE() << "fork failed: " << std::strerror(errno);
+      return r;
+    }
+    int ws = 0;
+    while (::waitpid(pid, &ws, 0) < 0 && errno == EINTR) {
+    }
+    r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
+    r.out = slurp(out_path);
+    r.err = slurp(err_path);
+    return r;
+  }
+
+  fs::path tmp_;
+  int runs_ = 0;
+};
+
+/// The shipped scenarios: scenarios/*.yaml without the expectations files.
+std::vector<std::string> shipped() {
+  std::vector<std::string> s;
+  for (const auto& e : fs::directory_iterator(kSource / "scenarios")) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() == ".yaml" && !name.ends_with(".expect.yaml")) s.push_back(e.path().stem().string());
+  }
+  std::sort(s.begin(), s.end());
+  return s;
+}
+
+TEST_F(CliCheck, EveryShippedScenarioMeetsItsExpectations) {
+  const auto names = shipped();
+  ASSERT_GE(names.size(), 4u);
+  for (const auto& n : names) {
+    const std::string exp = "scenarios/" + n + ".expect.yaml";
+    ASSERT_TRUE(fs::exists(kSource / exp)) << n << " has no expectations file";
+    const Result r = ava({"check", "scenarios/" + n + ".yaml", "--expect", exp});
+    EXPECT_EQ(r.status, 0) << n << ":\n" << r.out << r.err;
+    EXPECT_TRUE(std::regex_search(r.out, std::regex("(^|\n)[0-9]+ passed, 0 failed\n$"))) << n << ":\n" << r.out;
+    EXPECT_FALSE(has(r.out, "FAIL")) << r.out;
+    EXPECT_EQ(r.err, "") << n;
+  }
+}
+
+TEST_F(CliCheck, FailingExpectationExitsOne) {
+  spit(tmp_ / "e.yaml",
+       "ava_expectations: 1\nexpect:\n  collisions.total: 0\n  aoi.stanley.car.number_of_glances: {min: 100}\n");
+  const Result r = ava({"check", kRoad, "--expect", (tmp_ / "e.yaml").string(), "--object-contrast"});
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_TRUE(has(r.out, "PASS  collisions.total  measured 0  expected == 0\n")) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("FAIL  aoi\\.stanley\\.car\\.number_of_glances  measured [0-9]+  "
+                                                  "expected >= 100\n")))
+      << r.out;
+  EXPECT_TRUE(has(r.out, "\n1 passed, 1 failed\n")) << r.out;
+}
+
+TEST_F(CliCheck, UnknownMetricExitsTwoWithPlaceAndSuggestion) {
+  spit(tmp_ / "e.yaml", "ava_expectations: 1\nexpect:\n  collisions.total: 0\n  critical_events.unatended: 0\n");
+  const Result r = ava({"check", kRoad, "--expect", (tmp_ / "e.yaml").string(), "--object-contrast"});
+  EXPECT_EQ(r.status, 2) << r.out << r.err;
+  EXPECT_TRUE(has(r.err, "e.yaml:4:3: unknown metric 'critical_events.unatended'")) << r.err;
+  EXPECT_TRUE(has(r.err, "critical_events.unattended")) << r.err;
+  EXPECT_FALSE(has(r.out, "passed")) << r.out;
+}
+
+TEST_F(CliCheck, MalformedBoundExitsTwo) {
+  spit(tmp_ / "e.yaml", "ava_expectations: 1\nexpect:\n  collisions.total: [3, 1]\n");
+  const Result r = ava({"check", kRoad, "--expect", (tmp_ / "e.yaml").string()});
+  EXPECT_EQ(r.status, 2) << r.out << r.err;
+  EXPECT_TRUE(has(r.err, "e.yaml:3:21: ")) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST_F(CliCheck, MissingFilesAndUsageExitTwo) {
+  Result r = ava({"check", kRoad, "--expect", (tmp_ / "absent.yaml").string()});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(has(r.err, "absent.yaml")) << r.err;
+  r = ava({"check", "scenarios/absent.yaml", "--expect", "scenarios/road_crossing.expect.yaml"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  r = ava({"check", kRoad});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(has(r.err, "--expect")) << r.err;
+  r = ava({"check", kRoad, "--expect", "scenarios/road_crossing.expect.yaml", "--seed", "x"});
+  EXPECT_EQ(r.status, 2) << r.err;
+}
+
+TEST_F(CliCheck, JunitReportCountsTestsAndFailures) {
+  spit(tmp_ / "e.yaml",
+       "ava_expectations: 1\nexpect:\n  collisions.total: 0\n  critical_events.unattended: 0\n"
+       "  load.stanley.peak_lists: {max: 0}\n");
+  const fs::path xml = tmp_ / "junit.xml";
+  const Result r = ava({"check", kRoad, "--expect", (tmp_ / "e.yaml").string(), "--junit", xml.string()});
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  ASSERT_TRUE(fs::exists(xml));
+  const std::string x = slurp(xml);
+  EXPECT_TRUE(has(x, "<testsuite name=\"ava check " + kRoad + "\" tests=\"3\" failures=\"1\"")) << x;
+  EXPECT_TRUE(has(x, "<testcase name=\"collisions.total\" classname=\"ava.check\" time=\"0\"/>")) << x;
+  EXPECT_TRUE(std::regex_search(x, std::regex("<testcase name=\"load\\.stanley\\.peak_lists\" classname=\"ava\\.check\" "
+                                              "time=\"0\">\\s*<failure message=\"measured [0-9]+ not &lt;= 0\"/>")))
+      << x;
+  EXPECT_EQ(std::count(x.begin(), x.end(), '\n') > 0, true);
+  for (const auto& e : fs::directory_iterator(tmp_))  // no temporary left behind
+    EXPECT_FALSE(has(e.path().filename().string(), ".tmp")) << e.path();
+}
+
+}  // namespace

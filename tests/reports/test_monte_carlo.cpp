@@ -1,0 +1,140 @@
+// Monte Carlo over seeds (reports/monte_carlo.hpp) and --set sweeps (reports/sweep.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <string>
+
+#include "reports/monte_carlo.hpp"
+#include "reports/sweep.hpp"
+#include "sim/loader.hpp"
+
+namespace {
+
+using ava::reports::MetricMap;
+const std::string kRoad = std::string(AVA_SOURCE_DIR) + "/scenarios/road_crossing.yaml";
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const ava::reports::MetricSummary& find(const std::vector<ava::reports::MetricSummary>& v, const std::string& name) {
+  for (const auto& s : v)
+    if (s.name == name) return s;
+  throw std::runtime_error("no metric " + name);
+}
+
+TEST(MonteCarlo, AggregateByHandWithStudentT) {
+  // a: 1, 2, 3, 4 -> mean 2.5, sd sqrt(5/3), t(3) = 3.182.
+  std::vector<MetricMap> runs{{{"a", 1}, {"b", 10}}, {{"a", 2}, {"b", kNaN}}, {{"a", 3}}, {{"a", 4}, {"c", kNaN}}};
+  const auto s = ava::reports::aggregate(runs);
+  ASSERT_EQ(s.size(), 3u);  // the union of names, by name
+  const auto& a = find(s, "a");
+  EXPECT_EQ(a.runs, 4);
+  EXPECT_DOUBLE_EQ(a.mean, 2.5);
+  EXPECT_NEAR(a.sd, std::sqrt(5.0 / 3.0), 1e-12);
+  EXPECT_NEAR(a.ci95_low, 2.5 - 3.182 * std::sqrt(5.0 / 3.0) / 2, 1e-12);
+  EXPECT_NEAR(a.ci95_high, 0.446028 + 2 * 2.053972, 1e-5);
+  EXPECT_DOUBLE_EQ(a.min, 1);
+  EXPECT_DOUBLE_EQ(a.max, 4);
+  // b: NaN skipped, one value: mean and range, no sd or interval.
+  const auto& b = find(s, "b");
+  EXPECT_EQ(b.runs, 1);
+  EXPECT_DOUBLE_EQ(b.mean, 10);
+  EXPECT_TRUE(std::isnan(b.sd));
+  EXPECT_TRUE(std::isnan(b.ci95_low));
+  // c: only NaN.
+  EXPECT_EQ(find(s, "c").runs, 0);
+  EXPECT_TRUE(std::isnan(find(s, "c").mean));
+}
+
+TEST(MonteCarlo, NormalQuantileFromThirtyRuns) {
+  EXPECT_DOUBLE_EQ(ava::reports::critical_95(2), 12.706);
+  EXPECT_DOUBLE_EQ(ava::reports::critical_95(29), 2.048);
+  EXPECT_DOUBLE_EQ(ava::reports::critical_95(30), 1.96);
+  std::vector<MetricMap> runs;
+  for (int i = 0; i < 30; ++i) runs.push_back({{"x", double(i)}});
+  const auto& x = ava::reports::aggregate(runs)[0];
+  EXPECT_DOUBLE_EQ(x.mean, 14.5);
+  EXPECT_NEAR(x.sd, std::sqrt(77.5), 1e-12);
+  EXPECT_NEAR(x.ci95_high - x.mean, 1.96 * std::sqrt(77.5 / 30), 1e-12);
+}
+
+TEST(MonteCarlo, WilsonInterval) {
+  const auto w = ava::reports::wilson_interval(3, 10);
+  EXPECT_DOUBLE_EQ(w.p, 0.3);
+  EXPECT_NEAR(w.low, 0.1078, 5e-5);
+  EXPECT_NEAR(w.high, 0.6032, 5e-5);
+  const auto zero = ava::reports::wilson_interval(0, 6);
+  EXPECT_EQ(zero.low, 0.0);
+  EXPECT_NEAR(zero.high, 0.3903, 5e-5);
+  EXPECT_EQ(ava::reports::wilson_interval(6, 6).high, 1.0);
+  EXPECT_TRUE(std::isnan(ava::reports::wilson_interval(0, 0).p));
+}
+
+TEST(MonteCarlo, UnattendedEventsCountRunsWithOne) {
+  std::vector<MetricMap> runs{
+      {{"critical_events.unattended", 1}, {"critical_events.car.unattended", 1}, {"critical_events.car.latency_ms", kNaN}},
+      {{"critical_events.unattended", 0}, {"critical_events.car.unattended", 0}},
+      {{"critical_events.unattended", 0}, {"critical_events.car.unattended", 0}}};
+  const auto e = ava::reports::unattended_events(runs);
+  ASSERT_EQ(e.size(), 1u);  // the total critical_events.unattended is not an event
+  EXPECT_EQ(e[0].event, "car");
+  EXPECT_EQ(e[0].unattended.successes, 1);
+  EXPECT_EQ(e[0].unattended.trials, 3);
+}
+
+TEST(MonteCarlo, CsvHasASetColumnOnlyForSweeps) {
+  std::vector<ava::reports::MonteCarloBlock> one{{"", 1, {{{"a", 1}}, {{"a", 3}}}}};
+  const std::string csv = ava::reports::monte_carlo_csv(one);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "metric,runs,mean,sd,ci95_low,ci95_high,min,max");
+  EXPECT_NE(csv.find("\na,2,2,1.414213562,"), std::string::npos) << csv;
+  std::vector<ava::reports::MonteCarloBlock> two{{"p=1", 1, {{{"a", 1}}}}, {"p=2", 1, {{{"a", 2}}}}};
+  const std::string sw = ava::reports::monte_carlo_csv(two);
+  EXPECT_EQ(sw, "set,metric,runs,mean,sd,ci95_low,ci95_high,min,max\np=1,a,1,1,,,,1,1\np=2,a,1,2,,,,2,2\n");
+  const ava::Scenario sc = ava::load_scenario(kRoad);
+  const std::string js = ava::reports::monte_carlo_json(sc, two);
+  EXPECT_EQ(js.front(), '[');
+  EXPECT_NE(js.find("\"set\": \"p=2\""), std::string::npos);
+}
+
+TEST(MonteCarlo, SameBytesOnOneAndThreeThreads) {
+  const ava::Scenario sc = ava::load_scenario(kRoad);
+  ava::reports::MonteCarloOptions opt;
+  opt.first_seed = 11;
+  opt.runs = 6;
+  opt.jobs = 1;  // no factory: the object-level field of view
+  const auto serial = ava::reports::run_monte_carlo(sc, opt);
+  opt.jobs = 3;
+  const auto threaded = ava::reports::run_monte_carlo(sc, opt);
+  ASSERT_EQ(serial.size(), 6u);
+  const std::string a = ava::reports::monte_carlo_csv({{"", 11, serial}});
+  const std::string b = ava::reports::monte_carlo_csv({{"", 11, threaded}});
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(ava::reports::monte_carlo_json(sc, {{"", 11, serial}}), ava::reports::monte_carlo_json(sc, {{"", 11, threaded}}));
+  EXPECT_GT(serial[0].count("critical_events.car_close.unattended"), 0u);
+  EXPECT_NE(serial[0], serial[1]);  // different seeds, different runs
+}
+
+TEST(Sweep, OverrideReachesTheAgentSpec) {
+  const ava::Scenario base = ava::load_scenario(kRoad);
+  const ava::Scenario sc = ava::reports::load_with_override(kRoad, "agents.stanley.distractibility", "0.45");
+  ASSERT_EQ(sc.agents.size(), base.agents.size());
+  EXPECT_EQ(sc.agents[0].name, "stanley");
+  EXPECT_NE(base.agents[0].distractibility, 0.45);
+  EXPECT_DOUBLE_EQ(sc.agents[0].distractibility, 0.45);
+  EXPECT_EQ(sc.figures.size(), base.figures.size());
+  EXPECT_EQ(sc.requests.size(), base.requests.size());
+}
+
+TEST(Sweep, BadPathsAndValuesAreErrors) {
+  EXPECT_THROW(ava::reports::load_with_override(kRoad, "agents.bob.distractibility", "0.1"), ava::reports::SweepError);
+  EXPECT_THROW(ava::reports::load_with_override(kRoad, "agents.stanley.nonsense", "0.1"), ava::reports::SweepError);
+  EXPECT_THROW(ava::reports::load_with_override(kRoad, "agents", "0.1"), ava::reports::SweepError);  // not a scalar
+  EXPECT_THROW(ava::reports::load_with_override(kRoad, "agents.stanley.distractibility", "7"), ava::ScenarioError);
+  EXPECT_THROW(ava::reports::parse_sweep("nopath"), ava::reports::SweepError);
+  EXPECT_THROW(ava::reports::parse_sweep("a.b=1,,2"), ava::reports::SweepError);
+  const auto s = ava::reports::parse_sweep("agents.stanley.distractibility=0.1,0.3,0.5");
+  EXPECT_EQ(s.path, "agents.stanley.distractibility");
+  EXPECT_EQ(s.values, (std::vector<std::string>{"0.1", "0.3", "0.5"}));
+}
+
+}  // namespace
