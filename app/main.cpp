@@ -19,6 +19,7 @@
 #include "reports/expectations.hpp"
 #include "reports/run_outputs.hpp"
 #include "app/run_monte_carlo.hpp"
+#include "reports/monte_carlo.hpp"
 #include "sim/run.hpp"
 #include "viz/osmesa_fov.hpp"
 #include "viz/png.hpp"
@@ -35,7 +36,7 @@ const char* kUsage =
     "usage: ava run SCENARIO --out DIR [--seed N] [--quiet] [--snapshots] [--object-contrast]\n"
     "               [--runs N [--jobs J] [--set PATH=V1,V2,...] [--keep-runs]]\n"
     "       ava validate SCENARIO\n"
-    "       ava check SCENARIO --expect FILE [--junit OUT.xml] [--seed N] [--object-contrast]\n"
+    "       ava check SCENARIO --expect FILE [--junit OUT.xml] [--seed N] [--runs N [--jobs J]] [--object-contrast]\n"
     "       ava --help | --version\n"
     "\n"
     "Predicts where the agents of SCENARIO look while doing their tasks.\n"
@@ -233,20 +234,26 @@ int cmd_run(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
-// `ava check`: one run, no files, its metrics held against expectations.
+// `ava check`: one run (or --runs N: each metric's mean over N seeds, with
+// probability bounds), no files, its metrics held against expectations.
 int cmd_check(const std::vector<std::string>& args) {
   std::optional<std::string> scenario, expect, junit;
   std::optional<std::uint64_t> seed;
   bool object_contrast = false;
+  int runs = 1, jobs = 1;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (a == "--expect" || a == "--junit" || a == "--seed") {
+    if (a == "--expect" || a == "--junit" || a == "--seed" || a == "--runs" || a == "--jobs") {
       if (i + 1 >= args.size()) return usage_error(a + " needs a value");
       const std::string& v = args[++i];
       if (v.rfind("--", 0) == 0) return usage_error(a + " needs a value, got option '" + v + "'");
       if (a == "--expect") expect = v;
       else if (a == "--junit") junit = v;
-      else if (!(seed = parse_seed(v))) return usage_error("--seed expects a non-negative integer, got '" + v + "'");
+      else if (a == "--runs" || a == "--jobs") {
+        const auto n = parse_seed(v);
+        if (!n || *n < 1 || *n > 1000000) return usage_error(a + " expects a whole number >= 1, got '" + v + "'");
+        (a == "--runs" ? runs : jobs) = static_cast<int>(*n);
+      } else if (!(seed = parse_seed(v))) return usage_error("--seed expects a non-negative integer, got '" + v + "'");
     } else if (a == "--object-contrast") {
       object_contrast = true;
     } else if (a.rfind("--", 0) == 0) {
@@ -281,12 +288,27 @@ int cmd_check(const std::vector<std::string>& args) {
         return kExitBadInput;
       }
     }
-    ava::reports::RunStatistics stats(sc);
     const std::uint64_t run_seed = seed ? *seed : ex.seed.value_or(sc.settings.seed);
-    const ava::SimState st = ava::run_scenario(sc, run_seed, fov.get(),
-                                               [&](const ava::SimState&, const ava::FrameLog& log) { stats.on_frame(log); });
-    stats.finish(st.time_s);
-    results = ava::reports::check_expectations(ex, stats.metrics());
+    if (runs > 1) {
+      // Monte Carlo: each metric's mean over the runs, and the probability bounds.
+      fov.reset();
+      ava::reports::MonteCarloOptions opt;
+      opt.first_seed = run_seed;
+      opt.runs = runs;
+      opt.jobs = jobs;
+      if (!object_contrast)
+        opt.make_fov = [](const ava::Scenario& s) -> std::unique_ptr<ava::FieldOfView> {
+          return std::make_unique<ava::viz::OsmesaFieldOfView>(s, ava::viz::SnapshotSink{});
+        };
+      results = ava::reports::check_expectations(
+          ex, ava::reports::monte_carlo_metrics(ava::reports::run_monte_carlo(sc, opt)));
+    } else {
+      ava::reports::RunStatistics stats(sc);
+      const ava::SimState st = ava::run_scenario(sc, run_seed, fov.get(),
+                                                 [&](const ava::SimState&, const ava::FrameLog& log) { stats.on_frame(log); });
+      stats.finish(st.time_s);
+      results = ava::reports::check_expectations(ex, stats.metrics());
+    }
   } catch (const ava::reports::ExpectationError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;

@@ -265,4 +265,20 @@ std::string monte_carlo_table(const std::vector<MonteCarloBlock>& blocks) {
   return s;
 }
 
+MetricMap monte_carlo_metrics(const std::vector<MetricMap>& runs) {
+  MetricMap m;
+  for (const MetricSummary& s : aggregate(runs)) {
+    m[s.name] = s.mean;
+    m[s.name + ".sd"] = s.sd;
+    m[s.name + ".ci95_low"] = s.ci95_low;
+    m[s.name + ".ci95_high"] = s.ci95_high;
+  }
+  for (const EventSummary& e : unattended_events(runs)) {
+    m["critical_events." + e.event + ".unattended"] = e.unattended.p;
+    m["critical_events." + e.event + ".unattended.wilson95_low"] = e.unattended.low;
+    m["critical_events." + e.event + ".unattended.wilson95_high"] = e.unattended.high;
+  }
+  return m;
+}
+
 }  // namespace ava::reports

@@ -68,6 +68,13 @@ struct EventSummary {
 /// Per critical event (from critical_events.EVENT.unattended), by name.
 std::vector<EventSummary> unattended_events(const std::vector<MetricMap>& runs);
 
+/// The metrics a Monte Carlo check holds expectations against: each metric's
+/// mean over the runs under its own name (so critical_events.E.unattended is
+/// the probability E goes unattended), and NAME.sd, NAME.ci95_low,
+/// NAME.ci95_high; per critical event critical_events.E.unattended.wilson95_low
+/// and .wilson95_high.
+MetricMap monte_carlo_metrics(const std::vector<MetricMap>& runs);
+
 /// One block of runs: all seeds of one sweep value (set empty without --set).
 struct MonteCarloBlock {
   std::string set;  ///< e.g. "agents.stanley.distractibility=0.1"
