@@ -222,7 +222,7 @@ int cmd_run(const std::vector<std::string>& args) {
                                                               static_cast<long long>(total));
                                                });
     if (shown) std::fprintf(stderr, "\n");
-    stats.finish(st.time_s);
+    stats.finish(st);
     ava::reports::write_files_atomically(*out, stats.files());
     writer.commit(st, st.fov ? st.fov->name() : "none");
     if (!quiet) std::cout << stats.table();
@@ -306,7 +306,7 @@ int cmd_check(const std::vector<std::string>& args) {
       ava::reports::RunStatistics stats(sc);
       const ava::SimState st = ava::run_scenario(sc, run_seed, fov.get(),
                                                  [&](const ava::SimState&, const ava::FrameLog& log) { stats.on_frame(log); });
-      stats.finish(st.time_s);
+      stats.finish(st);
       results = ava::reports::check_expectations(ex, stats.metrics());
     }
   } catch (const ava::reports::ExpectationError& e) {

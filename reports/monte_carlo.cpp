@@ -47,7 +47,7 @@ MetricMap run_one(const Scenario& sc, std::uint64_t seed, FieldOfView* fov, cons
   RunStatistics stats(sc);
   if (keep_dir.empty()) {
     const SimState st = run_scenario(sc, seed, fov, [&](const SimState&, const FrameLog& log) { stats.on_frame(log); });
-    stats.finish(st.time_s);
+    stats.finish(st);
     return stats.metrics();
   }
   const std::filesystem::path dir = std::filesystem::path(keep_dir) / ("seed_" + std::to_string(seed));
@@ -57,7 +57,7 @@ MetricMap run_one(const Scenario& sc, std::uint64_t seed, FieldOfView* fov, cons
     writer.on_frame(log);
     stats.on_frame(log);
   });
-  stats.finish(st.time_s);
+  stats.finish(st);
   write_files_atomically(dir.string(), stats.files());
   writer.commit(st, st.fov ? st.fov->name() : "none");
   return stats.metrics();

@@ -96,8 +96,13 @@ void RunStatistics::on_frame(const FrameLog& log) {
   }
 }
 
-void RunStatistics::finish(double run_s) {
+void RunStatistics::finish(const SimState& st) {
+  const double run_s = st.time_s;
   run_s_ = run_s;
+  tasks_.clear();
+  for (const Request& r : sc_.requests)
+    tasks_.push_back({r.id, r.agent, st.request_started_s[r.id],
+                      st.request_done_s[r.id] >= 0 ? st.request_done_s[r.id] : run_s});
   std::stable_sort(fixations_.begin(), fixations_.end(), [](const analysis::Fixation& a, const analysis::Fixation& b) {
     return a.agent != b.agent ? a.agent < b.agent : a.start_frame < b.start_frame;
   });
@@ -183,26 +188,26 @@ std::string RunStatistics::summary_json() const {
     j += std::string(i ? ", " : "") + "{\"agent\": " + jstr(collisions_[i].agent) + ", \"figure\": " +
          jstr(collisions_[i].figure) + ", \"time_s\": " + num(collisions_[i].time_s) + "}";
   j += "],\n  \"load\": {";
-  for (std::size_t ag = 0; ag < sc_.agents.size(); ++ag) {
-    double il = 0, pl = 0, dem = 0, ach = 0, infl = 0;
-    int peak = 0, n = 0;
-    for (std::size_t i = 0; i < load_.size(); ++i) {
-      if (load_[i].agent != static_cast<int>(ag)) continue;
-      il += load_[i].intention;
-      pl += load_[i].plist;
-      dem += load_[i].demanded_hz;
-      ach += achieved_hz_[i];
-      infl += load_[i].inflation_ms;
-      peak = std::max(peak, load_[i].intention + load_[i].plist);
-      ++n;
+  auto load_obj = [&](int agent, double from_s, double to_s) {
+    std::string o = "{";
+    bool first = true;
+    for (const auto& [n, v] : load_summary(agent, from_s, to_s)) {
+      o += std::string(first ? "" : ", ") + jstr(n) + ": " + (n == "peak_lists" ? num(v, "%.0f") : num(v));
+      first = false;
     }
-    const double k = n ? 1.0 / n : 0.0;
-    j += std::string(ag ? "," : "") + "\n    " + jstr(sc_.agents[ag].name) + ": {\"mean_intention_list\": " +
-         num(il * k) + ", \"mean_plist\": " + num(pl * k) + ", \"peak_lists\": " + std::to_string(peak) +
-         ", \"mean_inflation_ms\": " + num(infl * k, "%.2f") + ", \"mean_demanded_rate_hz\": " + num(dem * k) +
-         ", \"mean_achieved_rate_hz\": " + num(ach * k) + "}";
+    return o + "}";
+  };
+  for (std::size_t ag = 0; ag < sc_.agents.size(); ++ag)
+    j += std::string(ag ? "," : "") + "\n    " + jstr(sc_.agents[ag].name) + ": " + load_obj(static_cast<int>(ag), 0.0, run_s_);
+  j += "\n  },\n  \"tasks\": [";
+  for (std::size_t i = 0; i < tasks_.size(); ++i) {
+    const Task& t = tasks_[i];
+    j += std::string(i ? "," : "") + "\n    {\"request\": " + std::to_string(t.request + 1) + ", \"agent\": " +
+         jstr(sc_.agents[t.agent].name) + ", \"action\": " + jstr(to_string(sc_.requests[t.request].action)) +
+         ", \"from_s\": " + num(t.from_s) + ", \"to_s\": " + num(t.to_s) + ", \"load\": " + load_obj(t.agent, t.from_s, t.to_s) + "}";
   }
-  j += "\n  },\n  \"aoi\": {";
+  j += std::string(tasks_.empty() ? "" : "\n  ") + "]";
+  j += ",\n  \"aoi\": {";
   // Looked-at AOIs only; aoi_metrics.csv has every one.
   bool first = true;
   for (const auto& m : metrics_) {
@@ -281,6 +286,24 @@ std::string RunStatistics::table() const {
   return t;
 }
 
+std::vector<std::pair<std::string, double>> RunStatistics::load_summary(int agent, double from_s, double to_s) const {
+  double il = 0, pl = 0, dem = 0, ach = 0, infl = 0;
+  int peak = 0, n = 0;
+  for (std::size_t i = 0; i < load_.size(); ++i) {
+    if (load_[i].agent != agent || load_[i].time_s < from_s - 1e-9 || load_[i].time_s > to_s + 1e-9) continue;
+    il += load_[i].intention;
+    pl += load_[i].plist;
+    dem += load_[i].demanded_hz;
+    ach += achieved_hz_[i];
+    infl += load_[i].inflation_ms;
+    peak = std::max(peak, load_[i].intention + load_[i].plist);
+    ++n;
+  }
+  const double k = n ? 1.0 / n : 0.0;
+  return {{"mean_intention_list", il * k}, {"mean_plist", pl * k},           {"peak_lists", peak},
+          {"mean_inflation_ms", infl * k}, {"mean_demanded_rate_hz", dem * k}, {"mean_achieved_rate_hz", ach * k}};
+}
+
 std::map<std::string, double> RunStatistics::metrics() const {
   std::map<std::string, double> m;
   for (const auto& a : metrics_) {
@@ -314,26 +337,12 @@ std::map<std::string, double> RunStatistics::metrics() const {
     m[k + "share_over_threshold"] = v.share_over_threshold;
   }
   for (std::size_t ag = 0; ag < sc_.agents.size(); ++ag) {
-    double il = 0, pl = 0, dem = 0, ach = 0, infl = 0;
-    int peak = 0, n = 0;
-    for (std::size_t i = 0; i < load_.size(); ++i) {
-      if (load_[i].agent != static_cast<int>(ag)) continue;
-      il += load_[i].intention;
-      pl += load_[i].plist;
-      dem += load_[i].demanded_hz;
-      ach += achieved_hz_[i];
-      infl += load_[i].inflation_ms;
-      peak = std::max(peak, load_[i].intention + load_[i].plist);
-      ++n;
-    }
-    const double k1 = n ? 1.0 / n : 0.0;
     const std::string k = "load." + sc_.agents[ag].name + ".";
-    m[k + "mean_intention_list"] = il * k1;
-    m[k + "mean_plist"] = pl * k1;
-    m[k + "peak_lists"] = peak;
-    m[k + "mean_inflation_ms"] = infl * k1;
-    m[k + "mean_demanded_rate_hz"] = dem * k1;
-    m[k + "mean_achieved_rate_hz"] = ach * k1;
+    for (const auto& [n, v] : load_summary(static_cast<int>(ag), 0.0, run_s_)) m[k + n] = v;
+  }
+  for (const Task& t : tasks_) {
+    const std::string k = "load." + sc_.agents[t.agent].name + ".task." + std::to_string(t.request + 1) + ".";
+    for (const auto& [n, v] : load_summary(t.agent, t.from_s, t.to_s)) m[k + n] = v;
   }
   for (const auto& d : driving_) {
     const std::string k = "driving." + d.agent + ".";

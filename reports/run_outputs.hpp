@@ -30,8 +30,9 @@ class RunStatistics {
  public:
   explicit RunStatistics(const Scenario& sc);
   void on_frame(const FrameLog& log);
-  /// Computes every statistic; call after the run.
-  void finish(double run_s);
+  /// Computes every statistic; call after the run with its final state (for
+  /// the tasks' start and end times).
+  void finish(const SimState& st);
 
   /// File name -> contents, deterministic.
   std::vector<std::pair<std::string, std::string>> files() const;
@@ -43,6 +44,8 @@ class RunStatistics {
   ///   shares.AGENT.level.<level>, shares.AGENT.source.<net>, shares.AGENT.saccade_share
   ///   monitor.AGENT.SITE.{mean_interval_s,max_interval_s,share_over_threshold}
   ///   load.AGENT.{mean_intention_list,mean_plist,peak_lists,mean_inflation_ms,mean_demanded_rate_hz,mean_achieved_rate_hz}
+  ///   and the same per task: load.AGENT.task.N.* (N the request's 1-based number in the file, over
+  ///   the frames from its start to its end, or to the end of the run)
   ///   driving.AGENT.{longest_off_road_glance_s,share_long_off_road_glances,total_eyes_off_road_s,pass}
   ///   critical_events.total, critical_events.unattended, critical_events.EVENT.unattended (0/1 per run:
   ///   1 when any onset of it went unattended), critical_events.EVENT.latency_ms (first onset; NaN if unattended)
@@ -66,6 +69,13 @@ class RunStatistics {
   std::vector<analysis::CriticalOutcome> critical_;
   std::vector<double> achieved_hz_;  ///< per load row
   double run_s_ = 0.0;
+  struct Task {
+    int request = 0, agent = 0;
+    double from_s = 0, to_s = 0;
+  };
+  std::vector<Task> tasks_;
+  /// Load averages of one agent over [from_s, to_s], by metric suffix.
+  std::vector<std::pair<std::string, double>> load_summary(int agent, double from_s, double to_s) const;
   std::vector<analysis::Aoi> aois_;
   std::vector<analysis::AoiMetrics> metrics_;
   std::vector<analysis::TimeShares> shares_;

@@ -199,6 +199,7 @@ void build_nets(const Scenario& sc, SimState& st) {
   st.request_net.assign(nreq, 0);
   st.request_net_count.assign(nreq, 0);
   st.request_started_s.assign(nreq, 0.0);
+  st.request_done_s.assign(nreq, -1.0);
   st.expectation.assign(nreq, 0);
   st.agent_requests.clear();
   std::vector<GazeEntry> tmp;
@@ -318,6 +319,7 @@ void start_eye(const Scenario& sc, SimState& st, int request) {
 
 void finish_request(SimState& st, int request) {
   st.requests[request] = RequestPhase::Done;
+  st.request_done_s[request] = st.time_s;
   st.expectation[request] = 1;
   for (int i = 0; i < st.request_net_count[request]; ++i) {
     Net& n = st.nets[st.request_net[request] + i];

@@ -224,7 +224,8 @@ struct SimState {
   std::vector<int> request_net;        ///< first net of each request
   std::vector<int> request_net_count;
   std::vector<int> agent_requests;     ///< request indices grouped by agent
-  std::vector<double> request_started_s;
+  std::vector<double> request_started_s;  ///< s, when each request's eye behaviour started
+  std::vector<double> request_done_s;     ///< s, when it was done (-1: not done)
   std::vector<std::uint8_t> expectation;  ///< per request: expectation flag (seed 4.2.6)
   std::vector<std::uint8_t> critical_on;  ///< per critical event: its condition held last frame
   FieldOfView* fov = nullptr;      ///< spontaneous looking's snapshot provider; not owned

@@ -26,7 +26,7 @@ Rate unattended_rate(int load, int seeds) {
   for (int seed = 1; seed <= seeds; ++seed) {
     reports::RunStatistics stats(sc);
     const SimState st = run_scenario(sc, seed, nullptr, [&](const SimState&, const FrameLog& l) { stats.on_frame(l); });
-    stats.finish(st.time_s);
+    stats.finish(st);
     const auto m = stats.metrics();
     EXPECT_EQ(m.at("critical_events.total"), 1.0) << "load " << load << " seed " << seed;
     r.unattended += m.at("critical_events.car_close.unattended") > 0.5;

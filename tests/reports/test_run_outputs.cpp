@@ -21,7 +21,7 @@ RunFiles run_road_crossing(std::uint64_t seed) {
   RunFiles r{load_scenario(std::string(AVA_SOURCE_DIR) + "/scenarios/road_crossing.yaml"), {}, {}, {}, {}};
   reports::RunStatistics stats(r.sc);
   const SimState st = run_scenario(r.sc, seed, nullptr, [&](const SimState&, const FrameLog& log) { stats.on_frame(log); });
-  stats.finish(st.time_s);
+  stats.finish(st);
   r.files = stats.files();
   r.table = stats.table();
   r.critical = stats.critical();
