@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/app/cli_process.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -29,17 +31,9 @@ const fs::path kSource = AVA_SOURCE_DIR;
 const fs::path kAva = fs::path(AVA_BINARY_DIR) / "app" / "ava";
 const std::string kRoad = "scenarios/road_crossing.yaml";  // relative to kSource, the children's cwd
 
-struct Result {
-  int status = -1;  ///< exit code, or -1 when the child did not exit normally
-  std::string out, err;
-};
+using Result = ava::testing::ProcessResult;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string slurp(const fs::path& p) { return ava::testing::slurp_file(p); }
 
 void spit(const fs::path& p, const std::string& bytes) {
   std::ofstream out(p, std::ios::binary);
@@ -67,44 +61,7 @@ class CliCheck : public ::testing::Test {
   /// Runs `ava args...` in `cwd` (default: the source folder) and waits for it.
   Result ava(const std::vector<std::string>& args, const fs::path& cwd = kSource) {
     const std::string n = std::to_string(++runs_);
-    const std::string out_path = (tmp_ / ".io" / (n + ".out")).string();
-    const std::string err_path = (tmp_ / ".io" / (n + ".err")).string();
-    // Everything the child needs is built before fork.
-    std::vector<std::string> argv_s{kAva.string()};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    std::vector<char*> envp;
-    for (char** e = environ; *e; ++e)
-      if (std::strncmp(*e, "DISPLAY=", 8) != 0) envp.push_back(*e);
-    envp.push_back(nullptr);
-    const std::string dir = cwd.string();
-
-    std::fflush(nullptr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      const int in = ::open("/dev/null", O_RDONLY);
-      const int o = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int e = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (in < 0 || o < 0 || e < 0 || ::dup2(in, 0) < 0 || ::dup2(o, 1) < 0 || ::dup2(e, 2) < 0 ||
-          ::chdir(dir.c_str()) != 0)
-        ::_exit(126);
-      ::execve(argv[0], argv.data(), envp.data());
-      ::_exit(127);
-    }
-    Result r;
-    if (pid < 0) {
-      ADD_FAILURE() << "fork failed: " << std::strerror(errno);
-      return r;
-    }
-    int ws = 0;
-    while (::waitpid(pid, &ws, 0) < 0 && errno == EINTR) {
-    }
-    r.status = WIFEXITED(ws) ? WEXITSTATUS(ws) : -1;
-    r.out = slurp(out_path);
-    r.err = slurp(err_path);
-    return r;
+    return ava::testing::run_process(kAva, args, cwd, tmp_ / ".io", n);
   }
 
   fs::path tmp_;
