@@ -114,6 +114,7 @@ void RunStatistics::finish(const SimState& st) {
   shares_.clear();
   intervals_.clear();
   driving_.clear();
+  driving_task_.clear();
   for (const AgentSpec& ag : sc_.agents) {
     const auto mine = analysis::fixations_of(fixations_, ag.name);
     shares_.push_back(analysis::time_shares(mine, run_s));
@@ -129,7 +130,13 @@ void RunStatistics::finish(const SimState& st) {
     }
     if (!sc_.road_ahead.empty()) {
       const auto road = std::find_if(aois_.begin(), aois_.end(), [&](const analysis::Aoi& a) { return a.name == sc_.road_ahead; });
-      if (road != aois_.end()) driving_.push_back(analysis::driving_criteria(mine, aois_, *road, 0.0, run_s));
+      if (road != aois_.end()) {
+        // Over the run, then per task (NHTSA judges eyes-off-road time per task).
+        driving_.push_back(analysis::driving_criteria(mine, aois_, *road, 0.0, run_s));
+        for (const Task& t : tasks_)
+          if (sc_.agents[t.agent].name == ag.name)
+            driving_task_.push_back({t.request, analysis::driving_criteria(mine, aois_, *road, t.from_s, t.to_s)});
+      }
     }
   }
   // Achieved sampling rate: glances posted by monitoring (MonitorNet, LocomotionNet)
@@ -343,6 +350,13 @@ std::map<std::string, double> RunStatistics::metrics() const {
   for (const Task& t : tasks_) {
     const std::string k = "load." + sc_.agents[t.agent].name + ".task." + std::to_string(t.request + 1) + ".";
     for (const auto& [n, v] : load_summary(t.agent, t.from_s, t.to_s)) m[k + n] = v;
+  }
+  for (const auto& [req, d] : driving_task_) {
+    const std::string k = "driving." + d.agent + ".task." + std::to_string(req + 1) + ".";
+    m[k + "longest_off_road_glance_s"] = d.longest_off_road_glance_s;
+    m[k + "share_long_off_road_glances"] = d.share_long_off_road_glances;
+    m[k + "total_eyes_off_road_s"] = d.total_eyes_off_road_s;
+    m[k + "pass"] = d.pass() ? 1.0 : 0.0;
   }
   for (const auto& d : driving_) {
     const std::string k = "driving." + d.agent + ".";

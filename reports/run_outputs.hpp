@@ -46,7 +46,8 @@ class RunStatistics {
   ///   load.AGENT.{mean_intention_list,mean_plist,peak_lists,mean_inflation_ms,mean_demanded_rate_hz,mean_achieved_rate_hz}
   ///   and the same per task: load.AGENT.task.N.* (N the request's 1-based number in the file, over
   ///   the frames from its start to its end, or to the end of the run)
-  ///   driving.AGENT.{longest_off_road_glance_s,share_long_off_road_glances,total_eyes_off_road_s,pass}
+  ///   driving.AGENT.{longest_off_road_glance_s,share_long_off_road_glances,total_eyes_off_road_s,pass},
+  ///   and per task driving.AGENT.task.N.* (with road_ahead)
   ///   critical_events.total, critical_events.unattended, critical_events.EVENT.unattended (0/1 per run:
   ///   1 when any onset of it went unattended), critical_events.EVENT.latency_ms (first onset; NaN if unattended)
   ///   collisions.total
@@ -81,6 +82,7 @@ class RunStatistics {
   std::vector<analysis::TimeShares> shares_;
   std::vector<analysis::IntervalStats> intervals_;
   std::vector<analysis::DrivingCriteria> driving_;
+  std::vector<std::pair<int, analysis::DrivingCriteria>> driving_task_;  ///< (request, criteria over its window)
   std::vector<std::pair<std::string, std::string>> analysis_files_;
 };
 
