@@ -19,6 +19,7 @@
 #include "reports/expectations.hpp"
 #include "reports/run_outputs.hpp"
 #include "app/run_monte_carlo.hpp"
+#include "reports/log_statistics.hpp"
 #include "reports/monte_carlo.hpp"
 #include "sim/run.hpp"
 #include "viz/osmesa_fov.hpp"
@@ -36,6 +37,7 @@ const char* kUsage =
     "usage: ava run SCENARIO --out DIR [--seed N] [--quiet] [--snapshots] [--object-contrast]\n"
     "               [--runs N [--jobs J] [--set PATH=V1,V2,...] [--keep-runs]]\n"
     "       ava validate SCENARIO\n"
+    "       ava analyze RUN_DIR [--out DIR]\n"
     "       ava check SCENARIO --expect FILE [--junit OUT.xml] [--seed N] [--runs N [--jobs J]] [--object-contrast]\n"
     "       ava --help | --version\n"
     "\n"
@@ -91,6 +93,44 @@ std::optional<std::uint64_t> parse_seed(const std::string& s) {
 int report(const ava::ScenarioError& e) {
   std::cerr << e.what() << "\n";
   return kExitBadInput;
+}
+
+// `ava analyze RUN_DIR`: the AOI statistics again, from the logs alone.
+int cmd_analyze(const std::vector<std::string>& args) {
+  std::optional<std::string> dir, out;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--out") {
+      if (i + 1 >= args.size() || args[i + 1].rfind("--", 0) == 0) return usage_error("--out needs a value");
+      out = args[++i];
+    } else if (args[i].rfind("--", 0) == 0) {
+      return usage_error("unknown option '" + args[i] + "'");
+    } else if (!dir) {
+      dir = args[i];
+    } else {
+      return usage_error("unexpected argument '" + args[i] + "'");
+    }
+  }
+  if (!dir) return usage_error("analyze needs a RUN_DIR (the --out folder of an `ava run`)");
+  const std::string target = out.value_or((fs::path(*dir) / "analysis").string());
+  std::vector<std::pair<std::string, std::string>> files;
+  try {
+    files = ava::reports::statistics_from_logs(*dir, AVA_VERSION);
+  } catch (const ava::analysis::LogError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
+  std::error_code ec;
+  const bool created = !fs::exists(target, ec);
+  try {
+    fs::create_directories(target);
+    ava::reports::write_files_atomically(target, files);
+  } catch (const std::exception& e) {
+    std::cerr << "ava: analyze failed: " << e.what() << "\n";
+    if (created) fs::remove_all(target, ec);
+    return kExitInternal;
+  }
+  std::cout << target << ": aoi_metrics.csv, glances.csv, transitions.csv\n";
+  return kExitOk;
 }
 
 int cmd_validate(const std::vector<std::string>& args) {
@@ -350,6 +390,7 @@ int main(int argc, char** argv) {
   }
   if (cmd == "run") return cmd_run(args);
   if (cmd == "validate") return cmd_validate(args);
+  if (cmd == "analyze") return cmd_analyze(args);
   if (cmd == "check") return cmd_check(args);
   return usage_error("unknown command '" + cmd + "'");
 }

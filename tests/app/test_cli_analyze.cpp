@@ -1,0 +1,121 @@
+// `ava analyze RUN_DIR`: statistics from the logs alone, and bad logs.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "tests/app/cli_process.hpp"
+
+namespace fs = std::filesystem;
+using ava::testing::run_process;
+using ava::testing::slurp_file;
+
+namespace {
+
+const fs::path kSource = AVA_SOURCE_DIR;
+const fs::path kAva = fs::path(AVA_BINARY_DIR) / "app" / "ava";
+
+class CliAnalyze : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    tmp_ = fs::temp_directory_path() / ("ava_test_analyze_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                                        "_" + std::to_string(::getpid()));
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_ / ".io");
+    const auto r = ava({"run", "scenarios/road_crossing.yaml", "--out", (tmp_ / "run").string(), "--quiet",
+                        "--object-contrast"});
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(tmp_, ec);
+  }
+  ava::testing::ProcessResult ava(const std::vector<std::string>& args) {
+    return run_process(kAva, args, kSource, tmp_ / ".io", std::to_string(++n_));
+  }
+  void spit(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
+  fs::path tmp_;
+  int n_ = 0;
+};
+
+}  // namespace
+
+TEST_F(CliAnalyze, RecomputesTheAoiStatisticsFromTheLogs) {
+  const auto r = ava({"analyze", (tmp_ / "run").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string mine = slurp_file(tmp_ / "run" / "analysis" / "aoi_metrics.csv");
+  const std::string ran = slurp_file(tmp_ / "run" / "aoi_metrics.csv");
+  // The run's own file has more AOIs (every figure, the groups); each AOI the
+  // log names has the same numbers in both, to the logs' 0.1 ms resolution.
+  auto split = [](const std::string& line) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    return f;
+  };
+  std::map<std::string, std::vector<std::string>> by_aoi;
+  {
+    std::istringstream in(ran);
+    std::string row;
+    while (std::getline(in, row)) {
+      const auto f = split(row);
+      by_aoi[f[0] + "," + f[1]] = f;
+    }
+  }
+  std::istringstream in(mine);
+  std::string row;
+  std::getline(in, row);
+  EXPECT_EQ(row.rfind("agent,aoi,number_of_glances", 0), 0u);
+  int rows = 0;
+  while (std::getline(in, row)) {
+    const auto f = split(row);
+    const auto it = by_aoi.find(f[0] + "," + f[1]);
+    ASSERT_NE(it, by_aoi.end()) << row;
+    ASSERT_EQ(it->second.size(), f.size()) << row;
+    for (std::size_t k = 2; k < f.size(); ++k) {
+      if (f[k].empty() || it->second[k].empty()) {
+        EXPECT_EQ(f[k], it->second[k]) << row;
+        continue;
+      }
+      EXPECT_NEAR(std::stod(f[k]), std::stod(it->second[k]), 0.35) << row << " column " << k;
+    }
+    ++rows;
+  }
+  EXPECT_GT(rows, 5);
+}
+
+TEST_F(CliAnalyze, TruncatedLogOtherVersionAndMissingFilesExitTwo) {
+  const fs::path bad = tmp_ / "bad";
+  fs::create_directories(bad);
+  const std::string fx = slurp_file(tmp_ / "run" / "fixations.csv");
+  const std::string json = slurp_file(tmp_ / "run" / "run.json");
+  // Cut in the middle of the 5th row.
+  std::size_t pos = 0;
+  for (int i = 0; i < 5; ++i) pos = fx.find('\n', pos) + 1;
+  spit(bad / "fixations.csv", fx.substr(0, pos + 20));
+  spit(bad / "run.json", json);
+  auto r = ava({"analyze", bad.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("fixations.csv:6:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("truncated row"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(bad / "analysis"));
+  // Another version's run.json.
+  std::string other = json;
+  const auto v = other.find("\"version\": \"");
+  other.replace(v, std::string("\"version\": \"0.1.0\"").size(), "\"version\": \"9.9.9\"");
+  spit(bad / "fixations.csv", fx);
+  spit(bad / "run.json", other);
+  r = ava({"analyze", bad.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("run.json:3:3: this run was written by AVA 9.9.9"), std::string::npos) << r.err;
+  // A folder that is not a run.
+  r = ava({"analyze", (tmp_ / "nothing").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("run.json"), std::string::npos) << r.err;
+  // Another tool's CSV under the right name.
+  spit(bad / "run.json", json);
+  spit(bad / "fixations.csv", "id,start_timestamp,duration\n1,0.1,200\n");
+  r = ava({"analyze", bad.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("fixations.csv:1:1:"), std::string::npos) << r.err;
+}
