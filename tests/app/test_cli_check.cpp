@@ -69,11 +69,15 @@ class CliCheck : public ::testing::Test {
 };
 
 /// The shipped scenarios: scenarios/*.yaml without the expectations files.
+/// Every shipped scenario, relative to scenarios/ and without ".yaml" (the load variants too).
 std::vector<std::string> shipped() {
   std::vector<std::string> s;
-  for (const auto& e : fs::directory_iterator(kSource / "scenarios")) {
+  for (const auto& e : fs::recursive_directory_iterator(kSource / "scenarios")) {
     const std::string name = e.path().filename().string();
-    if (e.path().extension() == ".yaml" && !name.ends_with(".expect.yaml")) s.push_back(e.path().stem().string());
+    if (e.path().extension() == ".yaml" && !name.ends_with(".expect.yaml")) {
+      const fs::path rel = fs::relative(e.path(), kSource / "scenarios");
+      s.push_back((rel.parent_path() / rel.stem()).string());
+    }
   }
   std::sort(s.begin(), s.end());
   return s;
@@ -81,7 +85,7 @@ std::vector<std::string> shipped() {
 
 TEST_F(CliCheck, EveryShippedScenarioMeetsItsExpectations) {
   const auto names = shipped();
-  ASSERT_GE(names.size(), 4u);
+  ASSERT_GE(names.size(), 8u);  // four scenarios and the four load variants
   for (const auto& n : names) {
     const std::string exp = "scenarios/" + n + ".expect.yaml";
     ASSERT_TRUE(fs::exists(kSource / exp)) << n << " has no expectations file";
