@@ -29,11 +29,6 @@ bool GazeList::contains(const GazeEntry& e) const {
   return std::any_of(items_.begin(), items_.end(), [&](const GazeEntry& x) { return x.same_target(e); });
 }
 
-bool GazeList::contains_figure(int figure) const {
-  return std::any_of(items_.begin(), items_.end(),
-                     [&](const GazeEntry& x) { return x.kind == TargetKind::Figure && x.index == figure; });
-}
-
 void GazeList::remove_net(int net) {
   items_.erase(std::remove_if(items_.begin(), items_.end(), [&](const GazeEntry& x) { return x.net == net; }),
                items_.end());

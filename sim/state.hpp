@@ -66,7 +66,6 @@ class GazeList {
   /// Appends unless the same target is already listed; false when full or present.
   bool post(const GazeEntry& e);
   GazeEntry remove_head();
-  bool contains_figure(int figure) const;
   bool contains(const GazeEntry& e) const;
   /// Removes every entry posted by `net`.
   void remove_net(int net);
@@ -108,7 +107,6 @@ struct Net {
   // Search: progress.
   int search_step = 0;
   bool acquired = false;
-  Vec3 search_point = Vec3::Zero();
   bool limit_active = false;   ///< last evaluated limit condition (for the load log)
   std::string label;           ///< for logs: "MonitorNet(traffic_light)"; not read in the step
 };
