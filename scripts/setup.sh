@@ -41,5 +41,5 @@ if [ "$mode" = test ]; then
   env -u DISPLAY ctest --test-dir build --output-on-failure -j "$jobs"
 else
   ./build/app/ava run scenarios/road_crossing.yaml --out out/road_crossing
-  echo "setup: wrote out/road_crossing/{fixations.csv,frames.csv,run.json}"
+  echo "setup: wrote the logs and statistics of the road crossing into out/road_crossing/"
 fi
