@@ -1,14 +1,11 @@
 #include "analysis/critical.hpp"
 
+#include "analysis/aoi.hpp"
+
 #include <algorithm>
 #include <cstdio>
 
 namespace ava::analysis {
-
-bool on_member(const std::string& target, const std::string& member) {
-  return target == member ||
-         (target.size() > member.size() && target.compare(0, member.size(), member) == 0 && target[member.size()] == '.');
-}
 
 std::vector<CriticalOutcome> critical_outcomes(const std::vector<Fixation>& fixations,
                                                const std::vector<EventOnset>& onsets) {
@@ -20,9 +17,8 @@ std::vector<CriticalOutcome> critical_outcomes(const std::vector<Fixation>& fixa
     o.onset_s = e.onset_s;
     o.deadline_s = e.deadline_s;
     const double until = e.onset_s + e.deadline_s;
-    auto wanted = [&](const Fixation& f) {
-      return std::any_of(e.look_at.begin(), e.look_at.end(), [&](const std::string& m) { return on_member(f.target, m); });
-    };
+    const Aoi wanted_aoi{e.name, e.look_at};  // membership as every AOI: a member or one of its sites
+    auto wanted = [&](const Fixation& f) { return on_aoi(f, wanted_aoi); };
     for (const Fixation& f : fixations) {
       if (f.agent != e.agent || f.end_s <= e.onset_s || f.start_s > until) continue;
       if (wanted(f)) {

@@ -32,9 +32,6 @@ struct Collision {
   double time_s = 0.0;
 };
 
-/// A target is on a member when it is the member or one of its sites.
-bool on_member(const std::string& target, const std::string& member);
-
 /// Outcome of each onset. A fixation already in progress on look_at at the
 /// onset attends it with latency 0 (the agent is looking at it).
 std::vector<CriticalOutcome> critical_outcomes(const std::vector<Fixation>& fixations,

@@ -1,6 +1,7 @@
 // Critical-event outcomes on a hand-made log whose answers are known by hand.
 #include <gtest/gtest.h>
 
+#include "analysis/aoi.hpp"
 #include "analysis/critical.hpp"
 
 using namespace ava::analysis;
@@ -48,8 +49,8 @@ TEST(CriticalEvents, LatencyUnattendedAndWhatWasLookedAtInstead) {
 }
 
 TEST(CriticalEvents, SitesBelongToTheirFigureOnly) {
-  EXPECT_TRUE(on_member("traffic_light.yellow", "traffic_light"));
-  EXPECT_TRUE(on_member("car", "car"));
-  EXPECT_FALSE(on_member("carpet", "car"));
-  EXPECT_FALSE(on_member("traffic_light", "traffic_light.yellow"));
+  EXPECT_TRUE(on_aoi("traffic_light.yellow", Aoi{"traffic_light", {"traffic_light"}}));
+  EXPECT_TRUE(on_aoi("car", Aoi{"car", {"car"}}));
+  EXPECT_FALSE(on_aoi("carpet", Aoi{"car", {"car"}}));
+  EXPECT_FALSE(on_aoi("traffic_light", Aoi{"traffic_light.yellow", {"traffic_light.yellow"}}));
 }
