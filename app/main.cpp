@@ -90,6 +90,13 @@ std::optional<std::uint64_t> parse_seed(const std::string& s) {
   return v;
 }
 
+/// --runs and --jobs: a whole number in [1, 1000000].
+std::optional<int> parse_count(const std::string& s) {
+  const auto n = parse_seed(s);
+  if (!n || *n < 1 || *n > 1000000) return std::nullopt;
+  return static_cast<int>(*n);
+}
+
 int report(const ava::ScenarioError& e) {
   std::cerr << e.what() << "\n";
   return kExitBadInput;
@@ -161,9 +168,9 @@ int cmd_run(const std::vector<std::string>& args) {
       if (a == "--out") {
         out = v;
       } else if (a == "--runs" || a == "--jobs") {
-        const auto n = parse_seed(v);
-        if (!n || *n < 1 || *n > 1000000) return usage_error(a + " expects an integer from 1 to 1000000, got '" + v + "'");
-        (a == "--runs" ? mc.runs : mc.jobs) = static_cast<int>(*n);
+        const auto n = parse_count(v);
+        if (!n) return usage_error(a + " expects an integer from 1 to 1000000, got '" + v + "'");
+        (a == "--runs" ? mc.runs : mc.jobs) = *n;
       } else if (a == "--set") {
         if (mc.set) return usage_error("--set may be given once");
         mc.set = v;
@@ -290,9 +297,9 @@ int cmd_check(const std::vector<std::string>& args) {
       if (a == "--expect") expect = v;
       else if (a == "--junit") junit = v;
       else if (a == "--runs" || a == "--jobs") {
-        const auto n = parse_seed(v);
-        if (!n || *n < 1 || *n > 1000000) return usage_error(a + " expects a whole number >= 1, got '" + v + "'");
-        (a == "--runs" ? runs : jobs) = static_cast<int>(*n);
+        const auto n = parse_count(v);
+        if (!n) return usage_error(a + " expects an integer from 1 to 1000000, got '" + v + "'");
+        (a == "--runs" ? runs : jobs) = *n;
       } else if (!(seed = parse_seed(v))) return usage_error("--seed expects a non-negative integer, got '" + v + "'");
     } else if (a == "--object-contrast") {
       object_contrast = true;
