@@ -16,10 +16,13 @@ esac
 
 # Debian packages the build and the tests need: the core (sim/), the
 # field-of-view renderer (viz/: VTK for the meshes, OSMesa, GLM, OpenImageIO),
+# the report's pictures (VTK under a private Xvfb; ffmpeg joins the animation),
 # and OpenCV's saliency for the comparison benchmark only (never linked into ava).
 packages=(build-essential cmake pkg-config libeigen3-dev libyaml-cpp-dev libgtest-dev libgmock-dev
-          libbenchmark-dev libvtk9-dev libosmesa6-dev libglm-dev libopenimageio-dev libopencv-dev
-          libopencv-contrib-dev)
+          libbenchmark-dev libvtk9-dev libosmesa6-dev libglm-dev libopenimageio-dev openimageio-tools libx11-dev
+          xvfb ffmpeg libopencv-dev libopencv-contrib-dev)
+# The report test opens report.html in a real headless browser.
+[ "$mode" = test ] && packages+=(chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
