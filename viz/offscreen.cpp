@@ -25,6 +25,11 @@ vtkSmartPointer<vtkRenderWindow> make_offscreen_window(const XDisplay& d, int wi
 }
 
 Image capture(vtkRenderWindow* win) {
+  // OSMesa (the agent's snapshot) and VTK's GLX share Mesa's current-context
+  // slot; VTK trusts glXGetCurrentContext and would skip re-binding its own
+  // after a snapshot, then draw into freed state. Bind it again explicitly.
+  win->ReleaseCurrent();
+  win->MakeCurrent();
   win->Render();
   auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
   grab->SetInput(win);

@@ -1,1 +1,813 @@
-// placeholder, filled in by issue 5 work
+#include "viz/scene_pictures.hpp"
+
+#include <vtkActor.h>
+#include <vtkActor2D.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkFloatArray.h>
+#include <vtkLookupTable.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkPolyDataMapper2D.h>
+#include <vtkProperty.h>
+#include <vtkProperty2D.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkSphereSource.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "sim/step.hpp"
+#include "viz/headless.hpp"
+
+namespace ava::viz {
+namespace {
+
+// The snapshot's lighting (viz/snapshot.hpp), for colours computed per vertex.
+constexpr double kAmbient = 0.5, kDiffuse = 0.5;
+constexpr double kLightDir[3] = {0.2683281573, -0.3577708764, 0.8944271910};  ///< (0.3, -0.4, 1) normalised, world
+
+/// m the ground is drawn below where it is (2 mm under z = 0) in perspective
+/// pictures: plane figures that cover it (the road crossing's pavement) would
+/// otherwise lose the depth test to it in places at grazing angles far away
+/// (the depth buffer resolves a few mm at 100 m). Invisible at these scales.
+constexpr double kGroundDrop = 0.02;
+constexpr double kOverlayLift = 0.05;  ///< m between stacked plan overlays (the camera looks straight down)
+
+Eigen::Matrix3d yaw_matrix(double yaw_deg) {
+  return Eigen::AngleAxisd(yaw_deg * kRadPerDeg, Vec3::UnitZ()).toRotationMatrix();
+}
+
+/// A surface colour under the snapshot's light, 0-255 per channel.
+Vec3 lit(const Color& c, const Vec3& world_normal) {
+  const double k = kAmbient + kDiffuse * std::max(0.0, world_normal.dot(Vec3(kLightDir[0], kLightDir[1], kLightDir[2])));
+  return Vec3(c.r, c.g, c.b) * (255.0 * k);
+}
+
+std::uint8_t byte(double v) { return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 255.0))); }
+
+vtkSmartPointer<vtkTextActor> text_actor(const std::string& s, int size, const Rgb& colour, bool bold = false,
+                                         bool backing = false) {
+  auto t = vtkSmartPointer<vtkTextActor>::New();
+  t->SetInput(s.c_str());
+  vtkTextProperty* p = t->GetTextProperty();
+  p->SetFontFamilyToArial();
+  p->SetFontSize(size);
+  p->SetBold(bold);
+  p->SetColor(colour[0] / 255.0, colour[1] / 255.0, colour[2] / 255.0);
+  if (backing) {
+    // A pale box behind the text keeps it readable over any part of the scene.
+    p->SetBackgroundColor(1, 1, 1);
+    p->SetBackgroundOpacity(0.82);
+  }
+  return t;
+}
+
+/// Display position (VTK: origin bottom-left) of an image pixel (origin top-left).
+void place(vtkTextActor* t, double x, double y_top_down, int height) {
+  t->SetDisplayPosition(static_cast<int>(std::lround(x)), static_cast<int>(std::lround(height - y_top_down)));
+}
+
+/// 2D shapes in display coordinates (pixels, origin bottom-left).
+vtkSmartPointer<vtkActor2D> shape_2d(const std::vector<std::array<double, 2>>& pts, bool filled, const Rgb& colour,
+                                     double line_width = 1.0, double opacity = 1.0) {
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  for (const auto& p : pts) points->InsertNextPoint(p[0], p[1], 0);
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  const vtkIdType n = static_cast<vtkIdType>(pts.size());
+  cells->InsertNextCell(n);
+  for (vtkIdType i = 0; i < n; ++i) cells->InsertCellPoint(i);
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->SetPoints(points);
+  if (filled) pd->SetPolys(cells);
+  else pd->SetLines(cells);
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper2D>::New();
+  mapper->SetInputData(pd);
+  auto a = vtkSmartPointer<vtkActor2D>::New();
+  a->SetMapper(mapper);
+  a->GetProperty()->SetColor(colour[0] / 255.0, colour[1] / 255.0, colour[2] / 255.0);
+  a->GetProperty()->SetLineWidth(static_cast<float>(line_width));
+  a->GetProperty()->SetOpacity(opacity);
+  return a;
+}
+
+std::vector<std::array<double, 2>> rect(double x0, double y0, double x1, double y1) {
+  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+/// An unlit actor drawing `pd` in one colour (overlays: paths, rays, dots).
+vtkSmartPointer<vtkActor> flat_actor(vtkPolyData* pd, const Rgb& colour, double width) {
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(pd);
+  mapper->ScalarVisibilityOff();
+  auto a = vtkSmartPointer<vtkActor>::New();
+  a->SetMapper(mapper);
+  vtkProperty* p = a->GetProperty();
+  p->LightingOff();
+  p->SetColor(colour[0] / 255.0, colour[1] / 255.0, colour[2] / 255.0);
+  p->SetLineWidth(static_cast<float>(width));
+  p->SetPointSize(static_cast<float>(width));
+  return a;
+}
+
+vtkSmartPointer<vtkLookupTable> lookup_table(Colormap map) {
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  lut->SetNumberOfTableValues(256);
+  lut->SetRange(0, 100);
+  for (int i = 0; i < 256; ++i) {
+    const Rgb c = colormap(map, i / 255.0);
+    lut->SetTableValue(i, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
+  }
+  return lut;
+}
+
+/// The render window every VTK picture here is drawn in: offscreen, one
+/// renderer, the scene's sky behind.
+struct Canvas {
+  vtkSmartPointer<vtkRenderWindow> win;
+  vtkSmartPointer<vtkRenderer> ren;
+  Canvas(const XDisplay& d, int w, int h) : win(make_offscreen_window(d, w, h)), ren(vtkSmartPointer<vtkRenderer>::New()) {
+    win->AddRenderer(ren);
+  }
+  // The window frees its GL objects as it goes: in its own context (see shoot()).
+  ~Canvas() { rebind(); }
+  Canvas(const Canvas&) = delete;
+  Canvas& operator=(const Canvas&) = delete;
+  /// OSMesa (viz/snapshot) and X's Mesa share libglapi's current context: a
+  /// snapshot rendered since this window last drew left OSMesa's context
+  /// current, and VTK's MakeCurrent, trusting glXGetCurrentContext (which
+  /// did not change), would skip the bind and draw into it (a crash in
+  /// swrast). Releasing and binding again gives Mesa's dispatch back to X.
+  void rebind() {
+    win->ReleaseCurrent();
+    win->MakeCurrent();
+  }
+  Image shoot(const ViewCamera& cam) {
+    rebind();
+    apply(cam, ren->GetActiveCamera());
+    // A clipping range fitted to what is drawn: the fixed default (0.05 to
+    // 2000 m) leaves too little depth precision for a road 5 mm above the
+    // pavement seen from 50 m.
+    ren->ResetCameraClippingRange();
+    return capture(win);
+  }
+};
+
+/// Area-averaging resize to `width` pixels wide (height in proportion).
+Image resize_to_width(const Image& src, int width) {
+  if (width <= 0 || width >= src.width) return src;
+  const int height = std::max(1, static_cast<int>(std::lround(src.height * double(width) / src.width)));
+  // Per output index, the source span [i * s, (i + 1) * s) with fractional ends.
+  auto weights = [](int n_src, int n_dst) {
+    std::vector<std::vector<std::pair<int, double>>> w(static_cast<std::size_t>(n_dst));
+    const double s = double(n_src) / n_dst;
+    for (int i = 0; i < n_dst; ++i) {
+      const double a = i * s, b = (i + 1) * s;
+      for (int k = static_cast<int>(std::floor(a)); k < std::min(n_src, static_cast<int>(std::ceil(b))); ++k) {
+        const double cover = std::min<double>(b, k + 1) - std::max<double>(a, k);
+        if (cover > 0) w[i].push_back({k, cover / s});
+      }
+    }
+    return w;
+  };
+  const auto wx = weights(src.width, width), wy = weights(src.height, height);
+  std::vector<double> tmp(static_cast<std::size_t>(width) * src.height * 3, 0.0);
+  for (int y = 0; y < src.height; ++y)
+    for (int x = 0; x < width; ++x)
+      for (const auto& [k, w] : wx[x])
+        for (int c = 0; c < 3; ++c) tmp[(static_cast<std::size_t>(y) * width + x) * 3 + c] += w * src.at(k, y)[c];
+  Image out;
+  out.width = width;
+  out.height = height;
+  out.rgb.assign(static_cast<std::size_t>(width) * height * 3, 0);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        double v = 0;
+        for (const auto& [k, w] : wy[y]) v += w * tmp[(static_cast<std::size_t>(k) * width + x) * 3 + c];
+        out.at(x, y)[c] = byte(v);
+      }
+  return out;
+}
+
+Image rgb_of(const Snapshot& s) {
+  Image img;
+  img.width = s.width;
+  img.height = s.height;
+  img.rgb.resize(static_cast<std::size_t>(s.width) * s.height * 3);
+  for (std::size_t i = 0, n = static_cast<std::size_t>(s.width) * s.height; i < n; ++i)
+    std::copy_n(&s.rgba[4 * i], 3, &img.rgb[3 * i]);
+  return img;
+}
+
+void fill_rect(Image& img, int x0, int y0, int x1, int y1, const Rgb& c) {
+  for (int y = std::max(0, y0); y < std::min(img.height, y1); ++y)
+    for (int x = std::max(0, x0); x < std::min(img.width, x1); ++x) std::copy_n(c.data(), 3, img.at(x, y));
+}
+
+// A 5 x 7 pixel font for the agent's-eye colour bar's labels (digits and %),
+// which is pure image work: one row a byte, bit 4 the leftmost column.
+constexpr std::uint8_t kGlyphs[11][7] = {
+    {14, 17, 19, 21, 25, 17, 14}, {4, 12, 4, 4, 4, 4, 14},   {14, 17, 1, 2, 4, 8, 31},  {31, 2, 4, 2, 1, 17, 14},
+    {2, 6, 10, 18, 31, 2, 2},     {31, 16, 30, 1, 1, 17, 14}, {6, 8, 16, 30, 17, 17, 14}, {31, 1, 2, 4, 8, 8, 8},
+    {14, 17, 17, 14, 17, 17, 14}, {14, 17, 17, 15, 1, 2, 12}, {24, 25, 2, 4, 8, 19, 3},
+};
+
+/// Draws `s` (digits and '%') with its top-left at (x, y), each font pixel `scale` pixels wide.
+void draw_digits(Image& img, const std::string& s, int x, int y, int scale, const Rgb& c) {
+  for (char ch : s) {
+    const int g = ch == '%' ? 10 : (ch >= '0' && ch <= '9' ? ch - '0' : -1);
+    if (g >= 0)
+      for (int r = 0; r < 7; ++r)
+        for (int col = 0; col < 5; ++col)
+          if (kGlyphs[g][r] & (16 >> col))
+            fill_rect(img, x + col * scale, y + r * scale, x + (col + 1) * scale, y + (r + 1) * scale, c);
+    x += 6 * scale;
+  }
+}
+
+void blend(std::uint8_t* px, const Rgb& c, double a) {
+  for (int k = 0; k < 3; ++k) px[k] = byte((1 - a) * px[k] + a * c[k]);
+}
+
+Camera snapshot_camera(const Scenario& sc, const Vec3& eye, const Vec3& forward) {
+  const SnapshotSettings& ss = sc.settings.snapshot;
+  Camera cam;
+  cam.eye = eye;
+  cam.forward = forward.normalized();
+  cam.h_fov_deg = ss.h_fov_deg;
+  cam.width = ss.width;
+  cam.height = ss.height;
+  return cam;
+}
+
+std::string join_caption(const std::vector<std::string>& lines) {
+  std::string s;
+  for (std::size_t i = 0; i < lines.size(); ++i) s += (i ? "\n" : "") + lines[i];
+  return s;
+}
+
+}  // namespace
+
+// --------------------------------------------------------------------------
+// 3D heatmap
+
+ScenePicture heatmap_picture(const XDisplay& display, const Scenario& sc, const std::vector<TriMesh>& meshes,
+                             const HeatField& heat, const ViewCamera& camera, int width, int height, Colormap map,
+                             const std::string& title) {
+  if (heat.figures.size() != sc.figures.size() || !heat.ground)
+    throw std::invalid_argument("heatmap_picture: the heat field is not this scenario's");
+  (void)meshes;  // the heat field carries the refined meshes
+  Canvas cv(display, width, height);
+  const Color& sky = sc.settings.sky;
+  cv.ren->SetBackground(sky.r, sky.g, sky.b);
+
+  // Each vertex: its surface colour under the light, blended toward the heat
+  // colour by heat_opacity(); drawn unlit (the light is already in it).
+  auto coloured_actor = [&](vtkPolyData* pd, const Color& base, const FigurePose& pose, bool is_ground) {
+    const Eigen::Matrix3d r = yaw_matrix(pose.yaw_deg);
+    vtkDataArray* h = pd->GetPointData()->GetArray("heat");
+    vtkDataArray* n = pd->GetPointData()->GetNormals();
+    auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
+    colours->SetName("colours");
+    colours->SetNumberOfComponents(3);
+    colours->SetNumberOfTuples(pd->GetNumberOfPoints());
+    for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i) {
+      double nn[3] = {0, 0, 1};
+      if (n) n->GetTuple(i, nn);
+      const Vec3 c = lit(base, r * Vec3(nn[0], nn[1], nn[2]));
+      const double v = h ? h->GetTuple1(i) : 0.0;
+      const double a = heat_opacity(v);
+      const Rgb hc = colormap(map, v);
+      for (int k = 0; k < 3; ++k) colours->SetValue(3 * i + k, byte((1 - a) * c[k] + a * hc[k]));
+    }
+    auto copy = vtkSmartPointer<vtkPolyData>::New();
+    copy->ShallowCopy(pd);
+    copy->GetPointData()->SetScalars(colours);
+    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    mapper->SetInputData(copy);
+    mapper->SetColorModeToDirectScalars();
+    mapper->SetScalarModeToUsePointData();
+    mapper->ScalarVisibilityOn();
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    actor->GetProperty()->LightingOff();
+    actor->SetPosition(pose.position.x(), pose.position.y(), pose.position.z() - (is_ground ? kGroundDrop : 0.0));
+    actor->SetOrientation(0, 0, pose.yaw_deg);
+    cv.ren->AddActor(actor);
+  };
+  const std::vector<FigurePose> poses = start_poses(sc);
+  coloured_actor(heat.ground, sc.settings.ground, FigurePose{}, true);
+  for (std::size_t f = 0; f < sc.figures.size(); ++f) coloured_actor(heat.figures[f], sc.figures[f].color, poses[f], false);
+
+  // The colour bar, right: the strip with its labels (VTK's scalar bar), the
+  // title written upwards beside it (as matplotlib's colorbar label), on a pale panel.
+  const int label_font = std::max(12, height / 52), title_font = std::max(13, height / 48);
+  const int bar_w = 2 * label_font + 44, bar_h = static_cast<int>(0.6 * height);
+  const int bar_x = width - 26 - bar_w - title_font, bar_y = (height - bar_h) / 2;
+  cv.ren->AddActor2D(shape_2d(rect(bar_x - 10, bar_y - 12, width - 12, bar_y + bar_h + 12), true, {255, 255, 255}, 1, 0.92));
+  auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
+  bar->SetLookupTable(lookup_table(map));
+  bar->SetNumberOfLabels(6);
+  bar->SetLabelFormat("%.0f");
+  bar->SetMaximumNumberOfColors(256);
+  bar->UnconstrainedFontSizeOn();
+  bar->SetTextPositionToSucceedScalarBar();
+  bar->GetPositionCoordinate()->SetCoordinateSystemToDisplay();
+  bar->GetPositionCoordinate()->SetValue(bar_x, bar_y);
+  bar->GetPosition2Coordinate()->SetCoordinateSystemToDisplay();
+  bar->GetPosition2Coordinate()->SetValue(bar_w, bar_h);
+  bar->SetBarRatio(0.42);
+  bar->GetLabelTextProperty()->SetColor(0.1, 0.1, 0.1);
+  bar->GetLabelTextProperty()->SetFontFamilyToArial();
+  bar->GetLabelTextProperty()->ShadowOff();
+  bar->GetLabelTextProperty()->ItalicOff();
+  bar->GetLabelTextProperty()->BoldOff();
+  bar->GetLabelTextProperty()->SetFontSize(label_font);
+  cv.ren->AddActor2D(bar);
+  auto bar_title = text_actor("fixation density (% of peak)", title_font, {20, 20, 20}, true);
+  bar_title->GetTextProperty()->SetOrientation(90);
+  bar_title->GetTextProperty()->SetJustificationToCentered();
+  bar_title->GetTextProperty()->SetVerticalJustificationToBottom();  // turned: the glyphs stand left of the point
+  bar_title->SetDisplayPosition(width - 20, bar_y + bar_h / 2);
+  cv.ren->AddActor2D(bar_title);
+  if (!title.empty()) {
+    auto t = text_actor(title, std::max(14, height / 34), {20, 20, 20}, true, true);
+    t->GetTextProperty()->SetVerticalJustificationToTop();
+    place(t, 16, 14, height);
+    cv.ren->AddActor2D(t);
+  }
+  return {cv.shoot(camera), camera};
+}
+
+// --------------------------------------------------------------------------
+// Agent's-eye heatmap
+
+Image agent_eye_heatmap(const Scenario& sc, const std::vector<TriMesh>& meshes, SnapshotRenderer& renderer,
+                        const std::vector<FixationSample>& fixations, int agent, Colormap map) {
+  (void)meshes;  // the renderer holds the scene's meshes
+  if (agent < 0 || agent >= static_cast<int>(sc.agents.size()))
+    throw std::invalid_argument("agent_eye_heatmap: no agent " + std::to_string(agent));
+  const SnapshotSettings& ss = sc.settings.snapshot;
+  const ViewCamera start = agent_start_camera(sc, agent, ss.width, ss.height);
+  const Camera cam = snapshot_camera(sc, start.position, start.focal_point - start.position);
+  SimState st = make_state(sc, sc.settings.seed);
+  const std::vector<FigurePose> poses = start_poses(sc);
+  for (std::size_t i = 0; i < poses.size() && i < st.figures.size(); ++i) {
+    st.figures[i].position = poses[i].position;
+    st.figures[i].yaw_deg = poses[i].yaw_deg;
+  }
+  Snapshot snap;
+  renderer.render(sc, st, cam, sc.agents[static_cast<std::size_t>(agent)].figure, snap);
+  const int w = snap.width, h = snap.height;
+
+  // One degree of visual angle at the image centre (the kernel of heatmap.cpp).
+  const double sigma = w / ss.h_fov_deg;
+  const int reach = static_cast<int>(std::ceil(3.0 * sigma));
+  std::vector<double> density(static_cast<std::size_t>(w) * h, 0.0);
+  for (const FixationSample& s : fixations) {
+    if (s.agent != agent || !(s.duration_s() > 0)) continue;
+    double px, py;
+    if (!cam.project(s.world, px, py)) continue;
+    if (px < -reach || py < -reach || px > w + reach || py > h + reach) continue;
+    const int x0 = std::max(0, static_cast<int>(std::floor(px - reach))), x1 = std::min(w - 1, static_cast<int>(std::ceil(px + reach)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(py - reach))), y1 = std::min(h - 1, static_cast<int>(std::ceil(py + reach)));
+    const double k = 1.0 / (2.0 * sigma * sigma), cut2 = double(reach) * reach;
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const double d2 = (x - px) * (x - px) + (y - py) * (y - py);  // pixel centres at integer coordinates
+        if (d2 <= cut2) density[static_cast<std::size_t>(y) * w + x] += s.duration_s() * std::exp(-d2 * k);
+      }
+  }
+  const double peak = *std::max_element(density.begin(), density.end());
+  Image out;
+  out.width = w + kEyeHeatmapBarMargin;
+  out.height = h;
+  out.rgb.assign(static_cast<std::size_t>(out.width) * h * 3, 255);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t* d = out.at(x, y);
+      std::copy_n(&snap.rgba[4 * (static_cast<std::size_t>(y) * w + x)], 3, d);
+      if (peak > 0) {
+        const double v = density[static_cast<std::size_t>(y) * w + x] / peak;
+        blend(d, colormap(map, v), heat_opacity(v));
+      }
+    }
+  // The colour bar: 0 % at the bottom, 100 % at the top, framed, labelled.
+  const int scale = h >= 300 ? 2 : 1;
+  const int bx0 = w + 8, bx1 = bx0 + 16, by0 = 10 + 4 * scale, by1 = h - 10 - 4 * scale;
+  const Rgb ink{30, 30, 30};
+  fill_rect(out, bx0 - 1, by0 - 1, bx1 + 1, by1 + 1, ink);
+  for (int y = by0; y < by1; ++y) fill_rect(out, bx0, y, bx1, y + 1, colormap(map, double(by1 - 1 - y) / (by1 - 1 - by0)));
+  for (int pct : {0, 50, 100}) {
+    const int y = by1 - 1 - static_cast<int>(std::lround(pct / 100.0 * (by1 - 1 - by0)));
+    fill_rect(out, bx1 + 1, y, bx1 + 5, y + 1, ink);
+    draw_digits(out, std::to_string(pct) + "%", bx1 + 7, y - 3 * scale, scale, ink);
+  }
+  return out;
+}
+
+// --------------------------------------------------------------------------
+// Floor plan
+
+ScenePicture floor_plan(const XDisplay& display, const Scenario& sc, const std::vector<TriMesh>& meshes,
+                        const std::vector<SceneFrame>& frames, const std::vector<FixationSample>& fixations,
+                        const std::vector<PlanLabel>& labels, int width, int height) {
+  const ViewCamera cam = top_down_camera(sc, meshes, width, height);
+  Canvas cv(display, width, height);
+  SceneActors scene(sc, meshes);  // at the start poses
+  scene.add_to(cv.ren);
+  // Overlays float above the tallest figure: a plan shows them on top.
+  const double z_top = scene_bounds(sc, meshes)[5] + 0.2;
+  const double m_per_px = 2.0 * cam.parallel_scale / height;
+
+  auto polyline = [](const std::vector<Vec3>& pts, double z) {
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    for (const Vec3& p : pts) points->InsertNextPoint(p.x(), p.y(), z);
+    auto lines = vtkSmartPointer<vtkCellArray>::New();
+    lines->InsertNextCell(static_cast<vtkIdType>(pts.size()));
+    for (vtkIdType i = 0; i < static_cast<vtkIdType>(pts.size()); ++i) lines->InsertCellPoint(i);
+    auto pd = vtkSmartPointer<vtkPolyData>::New();
+    pd->SetPoints(points);
+    pd->SetLines(lines);
+    return pd;
+  };
+  auto disc = [&](const Vec3& c, double radius_px, int sides, double z, double turn) {
+    std::vector<Vec3> ring;
+    for (int i = 0; i < sides; ++i) {
+      const double a = turn + 2 * std::numbers::pi * i / sides;
+      ring.push_back(c + radius_px * m_per_px * Vec3(std::cos(a), std::sin(a), 0));
+    }
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    for (const Vec3& p : ring) points->InsertNextPoint(p.x(), p.y(), z);
+    auto polys = vtkSmartPointer<vtkCellArray>::New();
+    polys->InsertNextCell(sides);
+    for (int i = 0; i < sides; ++i) polys->InsertCellPoint(i);
+    auto pd = vtkSmartPointer<vtkPolyData>::New();
+    pd->SetPoints(points);
+    pd->SetPolys(polys);
+    return pd;
+  };
+
+  // Gaze rays (eye to point, on the plan), under the paths; points on top of the rays.
+  for (const Level lv : {Level::Spontaneous, Level::Exogenous, Level::Intentional}) {
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    auto lines = vtkSmartPointer<vtkCellArray>::New();
+    auto dots = vtkSmartPointer<vtkPoints>::New();
+    auto verts = vtkSmartPointer<vtkCellArray>::New();
+    for (const FixationSample& s : fixations) {
+      if (s.level != lv) continue;
+      const vtkIdType a = points->InsertNextPoint(s.eye.x(), s.eye.y(), z_top);
+      const vtkIdType b = points->InsertNextPoint(s.world.x(), s.world.y(), z_top);
+      const vtkIdType ids[2] = {a, b};
+      lines->InsertNextCell(2, ids);
+      const vtkIdType d = dots->InsertNextPoint(s.world.x(), s.world.y(), z_top + 3 * kOverlayLift);
+      verts->InsertNextCell(1, &d);
+    }
+    if (lines->GetNumberOfCells() == 0) continue;
+    auto rays = vtkSmartPointer<vtkPolyData>::New();
+    rays->SetPoints(points);
+    rays->SetLines(lines);
+    cv.ren->AddActor(flat_actor(rays, level_color(lv), 2.0));
+    auto pts = vtkSmartPointer<vtkPolyData>::New();
+    pts->SetPoints(dots);
+    pts->SetVerts(verts);
+    auto dot_actor = flat_actor(pts, level_color(lv), 9.0);
+    dot_actor->GetProperty()->RenderPointsAsSpheresOn();
+    cv.ren->AddActor(dot_actor);
+  }
+  // Paths: dark, on a white halo so that they read on the road as on the pavement.
+  for (std::size_t a = 0; a < sc.agents.size(); ++a) {
+    std::vector<Vec3> feet;
+    for (const SceneFrame& f : frames)
+      if (a < f.agents.size()) feet.push_back(f.agents[a].feet);
+    if (feet.empty()) continue;
+    if (feet.size() >= 2) {
+      cv.ren->AddActor(flat_actor(polyline(feet, z_top + 1 * kOverlayLift), {255, 255, 255}, 7.0));
+      cv.ren->AddActor(flat_actor(polyline(feet, z_top + 2 * kOverlayLift), kPathColor, 3.0));
+    }
+    cv.ren->AddActor(flat_actor(disc(feet.front(), 7, 24, z_top + 4 * kOverlayLift, 0), kPathColor, 1.0));
+    cv.ren->AddActor(flat_actor(disc(feet.back(), 8, 4, z_top + 4 * kOverlayLift, std::numbers::pi / 4), kPathColor, 1.0));
+    auto name = text_actor(sc.agents[a].name, std::max(12, height / 60), kPathColor, true, true);
+    double x, y;
+    project(cam, width, height, feet.front(), x, y);
+    place(name, x + 12, y + 8, height);
+    cv.ren->AddActor2D(name);
+  }
+  const int font = std::max(12, height / 58);
+  for (const PlanLabel& l : labels) {
+    double x, y;
+    if (!project(cam, width, height, l.position, x, y)) continue;
+    auto t = text_actor(l.text, font, {15, 15, 15}, false, true);
+    t->GetTextProperty()->SetJustificationToCentered();
+    t->GetTextProperty()->SetVerticalJustificationToCentered();
+    place(t, x, y, height);
+    cv.ren->AddActor2D(t);
+  }
+  // Scale bar: the largest 1-2-5 length up to a fifth of the picture's width.
+  {
+    const double max_m = 0.2 * width * m_per_px;
+    double len = 1;
+    for (double decade = 1e-3; decade <= 1e6; decade *= 10)
+      for (double k : {1.0, 2.0, 5.0})
+        if (k * decade <= max_m) len = k * decade;
+    const double px = len / m_per_px, x0 = 28, y0 = 28;
+    cv.ren->AddActor2D(shape_2d(rect(x0 - 10, y0 - 12, x0 + px + 10, y0 + 34), true, {255, 255, 255}, 1, 0.82));
+    // Two halves, dark and light, in a dark frame: the classic map scale.
+    cv.ren->AddActor2D(shape_2d(rect(x0, y0, x0 + px, y0 + 9), true, {20, 20, 20}));
+    cv.ren->AddActor2D(shape_2d(rect(x0 + px / 2, y0 + 2, x0 + px - 2, y0 + 7), true, {255, 255, 255}));
+    char buf[32];
+    std::snprintf(buf, sizeof buf, len >= 1 ? "%.0f m" : "%.2g m", len);
+    auto t = text_actor(buf, font, {20, 20, 20}, true);
+    t->GetTextProperty()->SetJustificationToCentered();
+    t->SetDisplayPosition(static_cast<int>(x0 + px / 2), static_cast<int>(y0 + 13));
+    cv.ren->AddActor2D(t);
+  }
+  // North (+y) arrow, top right.
+  {
+    const double cx = width - 44, top = height - 24, len = 56;
+    cv.ren->AddActor2D(shape_2d(rect(cx - 30, top - len - 34, cx + 30, top + 6), true, {255, 255, 255}, 1, 0.82));
+    cv.ren->AddActor2D(shape_2d(rect(cx - 3, top - len, cx + 3, top - 16), true, {20, 20, 20}));
+    cv.ren->AddActor2D(shape_2d({{cx - 12, top - 18}, {cx + 12, top - 18}, {cx, top}}, true, {20, 20, 20}));
+    auto t = text_actor("N (+y)", font, {20, 20, 20}, true);
+    t->GetTextProperty()->SetJustificationToCentered();
+    t->SetDisplayPosition(static_cast<int>(cx), static_cast<int>(top - len - 26));
+    cv.ren->AddActor2D(t);
+  }
+  // Legend, top left: what the colours and marks mean.
+  {
+    const double x0 = 18, row = font * 1.6, top = height - 18;
+    const int rows = 5;
+    cv.ren->AddActor2D(shape_2d(rect(x0 - 8, top - rows * row - 10, x0 + 14 * font, top + 6), true, {255, 255, 255}, 1, 0.85));
+    const std::pair<Rgb, const char*> entries[] = {{kIntentionalColor, "gaze ray, intentional"},
+                                                   {kExogenousColor, "gaze ray, exogenous (PList)"},
+                                                   {kSpontaneousColor, "gaze ray, spontaneous"}};
+    int i = 0;
+    for (const auto& [c, s] : entries) {
+      const double y = top - (i + 0.5) * row;
+      cv.ren->AddActor2D(shape_2d({{x0, y}, {x0 + 28, y}}, false, c, 3));
+      auto t = text_actor(s, font, {20, 20, 20});
+      t->GetTextProperty()->SetVerticalJustificationToCentered();
+      t->SetDisplayPosition(static_cast<int>(x0 + 36), static_cast<int>(y));
+      cv.ren->AddActor2D(t);
+      ++i;
+    }
+    const double yp = top - 3.5 * row, ye = top - 4.5 * row;
+    cv.ren->AddActor2D(shape_2d({{x0, yp}, {x0 + 28, yp}}, false, kPathColor, 3));
+    auto tp = text_actor("path (circle: start, square: end)", font, {20, 20, 20});
+    tp->GetTextProperty()->SetVerticalJustificationToCentered();
+    tp->SetDisplayPosition(static_cast<int>(x0 + 36), static_cast<int>(yp));
+    cv.ren->AddActor2D(tp);
+    cv.ren->AddActor2D(shape_2d(rect(x0 + 10, ye - 4, x0 + 18, ye + 4), true, kIntentionalColor));
+    auto te = text_actor("fixation point", font, {20, 20, 20});
+    te->GetTextProperty()->SetVerticalJustificationToCentered();
+    te->SetDisplayPosition(static_cast<int>(x0 + 36), static_cast<int>(ye));
+    cv.ren->AddActor2D(te);
+  }
+  return {cv.shoot(cam), cam};
+}
+
+// --------------------------------------------------------------------------
+// Key frames
+
+namespace {
+constexpr double kKeyFrameViewAngleDeg = 30.0;  ///< vertical, as default_camera()
+constexpr double kKeyFrameElevationDeg = 35.0;  ///< above the horizon, as default_camera()
+constexpr double kKeyFrameTurnDeg = 30.0;       ///< from straight behind the agent, to its left
+}  // namespace
+
+ViewCamera key_frame_camera(const Scenario& sc, const std::vector<TriMesh>& meshes) {
+  if (sc.agents.empty()) return default_camera(sc, meshes);
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  auto add = [&](const Vec3& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  };
+  auto site_world = [&](int s) {
+    const Site& site = sc.sites[static_cast<std::size_t>(s)];
+    const Figure& f = sc.figures[static_cast<std::size_t>(site.figure)];
+    return to_world(FigurePose{f.position, f.yaw_deg}, site.local);
+  };
+  for (const AgentSpec& a : sc.agents) {
+    add(a.position);
+    add(a.position + Vec3(0, 0, a.eye_height_m));
+  }
+  for (const Request& r : sc.requests) {
+    switch (r.goal.kind) {
+      case TargetRef::Kind::Figure: add(sc.figures[static_cast<std::size_t>(r.goal.index)].position); break;
+      case TargetRef::Kind::Site: add(site_world(r.goal.index)); break;
+      case TargetRef::Kind::Point: add(r.goal.point); break;
+      case TargetRef::Kind::None: break;
+    }
+    if (r.object >= 0) add(sc.figures[static_cast<std::size_t>(r.object)].position);
+    for (int s : r.sites) add(site_world(s));
+  }
+  constexpr double kMargin = 3.0;  // m around what the agents do
+  lo -= Vec3(kMargin, kMargin, 0);
+  hi += Vec3(kMargin, kMargin, 0);
+  lo.z() = 0;
+  const Vec3 centre = (lo + hi) / 2;
+  ViewCamera c;
+  c.view_angle_deg = kKeyFrameViewAngleDeg;
+  const AgentSpec& a0 = sc.agents.front();
+  const Vec3 back = direction_from(PanTilt{wrap_deg(a0.heading_deg + 180.0 - kKeyFrameTurnDeg), 0.0});
+  const double elev = kKeyFrameElevationDeg * kRadPerDeg;
+  const Vec3 dir = std::cos(elev) * back + std::sin(elev) * Vec3::UnitZ();
+  c.focal_point = centre;
+  c.view_up = Vec3::UnitZ();
+  // The nearest distance at which every corner of the box lies inside a
+  // 16:9 picture (with a 5 % border): bisection, as the fit only improves with distance.
+  const double radius = (hi - lo).norm() / 2;
+  double near_d = 0.5 * radius, far_d = radius / std::sin(0.5 * c.view_angle_deg * kRadPerDeg) * 4.0;
+  auto fits = [&](double d) {
+    c.position = centre + dir * d;
+    for (int k = 0; k < 8; ++k) {
+      const Vec3 corner((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(), (k & 4) ? hi.z() : lo.z());
+      double x, y;
+      if (!project(c, 1600, 900, corner, x, y)) return false;
+      if (x < 80 || x > 1520 || y < 45 || y > 855) return false;
+    }
+    return true;
+  };
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (near_d + far_d);
+    (fits(mid) ? far_d : near_d) = mid;
+  }
+  c.position = centre + dir * far_d;
+  return c;
+}
+
+struct SceneFrameRenderer::Impl {
+  Canvas cv;
+  SceneActors scene;
+  struct Gaze {
+    vtkSmartPointer<vtkPolyData> line, dashes;
+    vtkSmartPointer<vtkActor> line_actor, dash_actor, point_actor;
+  };
+  std::vector<Gaze> gaze;
+  vtkSmartPointer<vtkTextActor> caption;
+  vtkSmartPointer<vtkTextActor> inset_label;  ///< "NAME's view" under the inset
+  Impl(const XDisplay& d, const Scenario& sc, const std::vector<TriMesh>& meshes, int w, int h)
+      : cv(d, w, h), scene(sc, meshes) {}
+};
+
+namespace {
+constexpr double kGazeLengthM = 3.0;  ///< m, the gaze direction drawn in flight
+constexpr int kDashes = 6;
+}  // namespace
+
+SceneFrameRenderer::SceneFrameRenderer(const XDisplay& display, const Scenario& sc, const std::vector<TriMesh>& meshes,
+                                       int width, int height, ViewCamera camera)
+    : impl_(std::make_unique<Impl>(display, sc, meshes, width, height)), sc_(sc), camera_(camera), width_(width),
+      height_(height) {
+  impl_->scene.add_to(impl_->cv.ren);
+  impl_->scene.ground()->SetPosition(0, 0, -kGroundDrop);
+  for (std::size_t a = 0; a < sc.agents.size(); ++a) {
+    Impl::Gaze g;
+    g.line = vtkSmartPointer<vtkPolyData>::New();
+    {
+      auto pts = vtkSmartPointer<vtkPoints>::New();
+      pts->SetNumberOfPoints(2);
+      auto lines = vtkSmartPointer<vtkCellArray>::New();
+      const vtkIdType ids[2] = {0, 1};
+      lines->InsertNextCell(2, ids);
+      g.line->SetPoints(pts);
+      g.line->SetLines(lines);
+    }
+    g.dashes = vtkSmartPointer<vtkPolyData>::New();
+    {
+      auto pts = vtkSmartPointer<vtkPoints>::New();
+      pts->SetNumberOfPoints(2 * kDashes);
+      auto lines = vtkSmartPointer<vtkCellArray>::New();
+      for (int k = 0; k < kDashes; ++k) {
+        const vtkIdType ids[2] = {2 * k, 2 * k + 1};
+        lines->InsertNextCell(2, ids);
+      }
+      g.dashes->SetPoints(pts);
+      g.dashes->SetLines(lines);
+    }
+    g.line_actor = flat_actor(g.line, kLineOfSightColor, 4.0);
+    g.dash_actor = flat_actor(g.dashes, kLineOfSightColor, 2.0);
+    auto sphere = vtkSmartPointer<vtkSphereSource>::New();
+    sphere->SetRadius(0.07);  // m: a few pixels at the key frames' distance
+    sphere->SetThetaResolution(12);
+    sphere->SetPhiResolution(8);
+    sphere->Update();
+    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    mapper->SetInputData(sphere->GetOutput());
+    g.point_actor = vtkSmartPointer<vtkActor>::New();
+    g.point_actor->SetMapper(mapper);
+    g.point_actor->GetProperty()->LightingOff();
+    g.point_actor->GetProperty()->SetColor(kLineOfSightColor[0] / 255.0, kLineOfSightColor[1] / 255.0,
+                                           kLineOfSightColor[2] / 255.0);
+    for (vtkActor* act : {g.line_actor.Get(), g.dash_actor.Get(), g.point_actor.Get()}) impl_->cv.ren->AddActor(act);
+    impl_->gaze.push_back(g);
+  }
+  impl_->caption = text_actor("", std::max(12, height / 36), {15, 15, 15}, false, true);
+  impl_->caption->GetTextProperty()->SetVerticalJustificationToBottom();
+  impl_->caption->GetTextProperty()->SetLineSpacing(1.15);
+  impl_->caption->SetDisplayPosition(14, 12);
+  impl_->cv.ren->AddActor2D(impl_->caption);
+  impl_->inset_label = text_actor("", std::max(11, height / 44), {15, 15, 15}, false, true);
+  impl_->inset_label->GetTextProperty()->SetJustificationToRight();
+  impl_->inset_label->GetTextProperty()->SetVerticalJustificationToTop();
+  impl_->cv.ren->AddActor2D(impl_->inset_label);
+}
+
+SceneFrameRenderer::~SceneFrameRenderer() = default;
+
+Image SceneFrameRenderer::render(const SceneFrame& frame, int agent, const Image* inset) {
+  impl_->scene.set_poses(frame.poses);
+  for (std::size_t a = 0; a < impl_->gaze.size(); ++a) {
+    Impl::Gaze& g = impl_->gaze[a];
+    const bool known = a < frame.agents.size();
+    const AgentView v = known ? frame.agents[a] : AgentView{};
+    const bool target = known && v.has_target;
+    g.line_actor->SetVisibility(target);
+    g.point_actor->SetVisibility(target);
+    g.dash_actor->SetVisibility(known && !target);
+    if (target) {
+      g.line->GetPoints()->SetPoint(0, v.eye.data());
+      g.line->GetPoints()->SetPoint(1, v.gaze_point.data());
+      g.line->GetPoints()->Modified();
+      g.line->Modified();
+      g.point_actor->SetPosition(v.gaze_point.x(), v.gaze_point.y(), v.gaze_point.z());
+    } else if (known) {
+      const Vec3 d = v.gaze_dir.normalized();
+      for (int k = 0; k < kDashes; ++k) {
+        const double t0 = kGazeLengthM * k / kDashes, t1 = t0 + 0.6 * kGazeLengthM / kDashes;
+        const Vec3 p0 = v.eye + t0 * d, p1 = v.eye + t1 * d;
+        g.dashes->GetPoints()->SetPoint(2 * k, p0.data());
+        g.dashes->GetPoints()->SetPoint(2 * k + 1, p1.data());
+      }
+      g.dashes->GetPoints()->Modified();
+      g.dashes->Modified();
+    }
+  }
+  std::vector<std::string> lines;
+  if (agent >= 0 && agent < static_cast<int>(frame.agents.size())) {
+    const AgentView& v = frame.agents[static_cast<std::size_t>(agent)];
+    char head[96];
+    std::snprintf(head, sizeof head, "t = %.2f s  frame %lld", frame.time_s, static_cast<long long>(frame.frame));
+    if (sc_.agents.size() > 1) lines.push_back(sc_.agents[static_cast<std::size_t>(agent)].name);
+    lines.push_back(head);
+    lines.push_back("IntentionList: " + (v.intention_list.empty() ? std::string("(empty)") : v.intention_list));
+    lines.push_back("PList: " + (v.plist.empty() ? std::string("(empty)") : v.plist));
+    lines.push_back(std::string("Spontaneous Looking Active?: ") + (v.spontaneous ? "yes" : "no"));
+    lines.push_back("Looking at: " + (v.has_target && !v.target.empty() ? v.target : std::string("(saccade in flight)")));
+  }
+  impl_->caption->SetInput(join_caption(lines).c_str());
+  const bool labelled = inset && agent >= 0 && agent < static_cast<int>(sc_.agents.size());
+  impl_->inset_label->SetVisibility(labelled);
+  if (labelled) {
+    const std::string label = sc_.agents[static_cast<std::size_t>(agent)].name + "'s view (" +
+                              std::to_string(static_cast<int>(std::lround(sc_.settings.snapshot.h_fov_deg))) +
+                              " deg wide; ring: line of sight)";
+    impl_->inset_label->SetInput(label.c_str());
+    place(impl_->inset_label, width_ - 14, 14 + inset->height + 6, height_);
+  }
+  Image img = impl_->cv.shoot(camera_);
+  if (inset) paste(img, *inset, width_ - inset->width - 14, 14, 2, 255);
+  return img;
+}
+
+// --------------------------------------------------------------------------
+// The agent's view for the inset
+
+Image agent_view(const Scenario& sc, SnapshotRenderer& renderer, SimState& scratch, const SceneFrame& frame, int agent,
+                 int inset_width) {
+  if (agent < 0 || agent >= static_cast<int>(frame.agents.size()) || agent >= static_cast<int>(sc.agents.size()))
+    throw std::invalid_argument("agent_view: no agent " + std::to_string(agent) + " in the frame");
+  const AgentView& v = frame.agents[static_cast<std::size_t>(agent)];
+  for (std::size_t i = 0; i < frame.poses.size() && i < scratch.figures.size(); ++i) {
+    scratch.figures[i].position = frame.poses[i].position;
+    scratch.figures[i].yaw_deg = frame.poses[i].yaw_deg;
+  }
+  const Camera cam = snapshot_camera(sc, v.eye, v.gaze_dir);
+  Snapshot snap;
+  renderer.render(sc, scratch, cam, sc.agents[static_cast<std::size_t>(agent)].figure, snap);
+  Image img = rgb_of(snap);
+  // The line of sight meets the view at its centre: a ring there, 3 px wide after downscaling.
+  const double f = std::max(1.0, double(img.width) / std::max(1, inset_width));
+  const double cx = (img.width - 1) / 2.0, cy = (img.height - 1) / 2.0, r0 = 7 * f, r1 = 10 * f;
+  for (int y = static_cast<int>(cy - r1 - 1); y <= static_cast<int>(cy + r1 + 1); ++y)
+    for (int x = static_cast<int>(cx - r1 - 1); x <= static_cast<int>(cx + r1 + 1); ++x) {
+      if (x < 0 || y < 0 || x >= img.width || y >= img.height) continue;
+      const double d = std::hypot(x - cx, y - cy);
+      if (d >= r0 && d <= r1) std::copy_n(kLineOfSightColor.data(), 3, img.at(x, y));
+    }
+  return resize_to_width(img, inset_width);
+}
+
+}  // namespace ava::viz

@@ -1,0 +1,135 @@
+// The report's scene pictures: the 3D fixation heatmap, the agent's-eye
+// heatmap, the floor plan with paths and gaze rays, and the key frames and
+// animation frames with the line of sight and the seed's captions (Chopra
+// 1998, Figs. 4.8-4.15).
+//
+// Every VTK picture needs an XDisplay held by the caller (viz/headless.hpp);
+// the agent's views are OSMesa renders (viz/snapshot.hpp) and need none.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <vtkSmartPointer.h>
+
+#include "sim/scenario.hpp"
+#include "sim/state.hpp"
+#include "viz/heatmap.hpp"
+#include "viz/offscreen.hpp"
+#include "viz/picture_inputs.hpp"
+#include "viz/scene_view.hpp"
+#include "viz/snapshot.hpp"
+
+class vtkActor;
+class vtkPolyData;
+class vtkRenderWindow;
+class vtkRenderer;
+class vtkTextActor;
+
+namespace ava::viz {
+
+class XDisplay;
+
+/// A picture and the camera it was seen through (project() maps world points to its pixels).
+struct ScenePicture {
+  Image image;
+  ViewCamera camera;
+};
+
+/// The 3D heatmap: the scene at its start poses in its own colours, each
+/// vertex's colour blended toward colormap(heat) with heat_opacity(heat)
+/// (transparent where cold, by colour blending on the surface: no translucent
+/// geometry, so no depth-sorting artefacts). Heat colours are drawn unlit so
+/// they read true against the colour bar; the surfaces' own colours carry the
+/// snapshot's lighting (ambient 0.5 + diffuse 0.5, light from (0.3, -0.4, 1)),
+/// computed per vertex. A colour bar 0-100 % titled "fixation density (% of
+/// peak)" at the right, and `title` (if any) at the top left.
+ScenePicture heatmap_picture(const XDisplay& display, const Scenario& sc, const std::vector<TriMesh>& meshes,
+                             const HeatField& heat, const ViewCamera& camera, int width = 1600, int height = 900,
+                             Colormap map = Colormap::Viridis, const std::string& title = "");
+
+/// Width of the colour-bar margin agent_eye_heatmap() adds at the right, pixels.
+inline constexpr int kEyeHeatmapBarMargin = 96;
+
+/// The agent's-eye heatmap: the OSMesa snapshot of agent `agent` at its start
+/// pose (agent_start_camera's eye and direction, settings.snapshot's h_fov and
+/// size; `renderer` must have that size), every fixation of that agent
+/// (world points) projected with Camera::project and splatted as a Gaussian
+/// of 1 degree (sigma = width / h_fov_deg px, cut at 3 sigma),
+/// duration-weighted, normalised to the hottest pixel and overlaid with
+/// `map` and heat_opacity(). The image is the snapshot's size plus a
+/// kEyeHeatmapBarMargin-pixel margin at the right holding the colour bar
+/// (0 % bottom, 100 % top); snapshot pixels keep their coordinates.
+Image agent_eye_heatmap(const Scenario& sc, const std::vector<TriMesh>& meshes, SnapshotRenderer& renderer,
+                        const std::vector<FixationSample>& fixations, int agent, Colormap map = Colormap::Viridis);
+
+/// A text label on the floor plan, at a world position (e.g. an AOI's centre).
+struct PlanLabel {
+  std::string text;
+  Vec3 position = Vec3::Zero();  ///< m, world
+};
+
+/// Colour of the agents' paths on the floor plan.
+inline constexpr Rgb kPathColor{25, 25, 35};
+
+/// The floor plan: top_down_camera() on the scene at its start poses; each
+/// agent's path (a polyline through frames[].agents[a].feet, kPathColor, 3 px
+/// wide) with its start (circle) and end (square) marked; one gaze ray per
+/// fixation from its eye to its point, projected onto the plan, in
+/// level_color(level), with the fixation point as a dot; `labels` as text;
+/// a scale bar; a north (+y) arrow; a legend of the levels' colours.
+ScenePicture floor_plan(const XDisplay& display, const Scenario& sc, const std::vector<TriMesh>& meshes,
+                        const std::vector<SceneFrame>& frames, const std::vector<FixationSample>& fixations,
+                        const std::vector<PlanLabel>& labels, int width = 1600, int height = 1000);
+
+/// The camera of the key frames and the animation. For a scene of the
+/// default_camera()'s size it would make the figures tiny (the road crossing's
+/// ground is 80 x 40 m around a 12 m walk), so it frames the agents and what
+/// their requests name instead: the box around every agent's start, each
+/// request's goal, object (its origin) and sites, grown by 3 m, seen from
+/// behind the first agent (its heading turned 30 degrees to the left, so that
+/// the body does not hide what is ahead), 35 degrees above the horizon, with
+/// a 30-degree view angle, at the nearest distance where the box's corners
+/// fit a 16:9 picture with a 5 % border. With no agents it is default_camera().
+ViewCamera key_frame_camera(const Scenario& sc, const std::vector<TriMesh>& meshes);
+
+/// Key frames and the animation: one render window and one set of actors,
+/// built once and reused for every frame.
+class SceneFrameRenderer {
+ public:
+  /// `display` and `sc` must outlive the renderer. Throws what make_offscreen_window throws.
+  SceneFrameRenderer(const XDisplay& display, const Scenario& sc, const std::vector<TriMesh>& meshes, int width,
+                     int height, ViewCamera camera);
+  ~SceneFrameRenderer();
+  SceneFrameRenderer(const SceneFrameRenderer&) = delete;
+  SceneFrameRenderer& operator=(const SceneFrameRenderer&) = delete;
+
+  /// The figures at frame.poses; for every agent with has_target the line of
+  /// sight from its eye to gaze_point in kLineOfSightColor (4 px) with a small
+  /// sphere at the point, else its gaze direction 3 m long, dashed; the
+  /// seed's caption lines for agent `agent` at the bottom left ("t = 4.23 s
+  /// frame 127", "IntentionList: ...", "PList: ...", "Spontaneous Looking
+  /// Active?: yes/no", "Looking at: ..."); `inset` (the agent's view), if
+  /// given, pasted at the top right with a white border and labelled
+  /// "NAME's view" beneath. Deterministic: the same frame gives the same bytes.
+  Image render(const SceneFrame& frame, int agent, const Image* inset = nullptr);
+  const ViewCamera& camera() const { return camera_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  const Scenario& sc_;
+  ViewCamera camera_;
+  int width_, height_;
+};
+
+/// The agent's view at one frame, for the inset: an OSMesa render from
+/// frame.agents[agent].eye along gaze_dir with the snapshot's h_fov and size
+/// (`renderer` must have that size), every figure at frame.poses (written
+/// into `scratch`, a SimState from make_state()), the agent's own body
+/// hidden, a small ring in kLineOfSightColor at the centre (where the line of
+/// sight meets the view), area-averaged down to `inset_width` pixels wide.
+Image agent_view(const Scenario& sc, SnapshotRenderer& renderer, SimState& scratch, const SceneFrame& frame,
+                 int agent, int inset_width = 400);
+
+}  // namespace ava::viz
