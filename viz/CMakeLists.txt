@@ -13,7 +13,8 @@ find_package(X11 REQUIRED)
 find_package(glm REQUIRED)
 find_package(OpenImageIO REQUIRED)
 add_library(ava_viz STATIC osmesa_gl.cpp scene_mesh.cpp snapshot.cpp contrast.cpp osmesa_fov.cpp png.cpp
-            headless.cpp offscreen.cpp scene_view.cpp picture_inputs.cpp charts.cpp heatmap.cpp scene_pictures.cpp)
+            headless.cpp offscreen.cpp scene_view.cpp picture_inputs.cpp charts.cpp heatmap.cpp scene_pictures.cpp
+            paraview.cpp video.cpp)
 target_include_directories(ava_viz PUBLIC ${PROJECT_SOURCE_DIR})
 # VTK is PUBLIC: headers of viz/ hand out vtkSmartPointer (tests read pictures back).
 target_link_libraries(ava_viz PUBLIC ava_sim ${VTK_LIBRARIES} PRIVATE X11::X11 glm::glm OpenImageIO::OpenImageIO ${CMAKE_DL_LIBS})
