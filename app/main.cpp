@@ -21,7 +21,10 @@
 #include "app/run_monte_carlo.hpp"
 #include "reports/log_statistics.hpp"
 #include "reports/monte_carlo.hpp"
+#include "reports/report.hpp"
+#include "reports/sweep.hpp"
 #include "sim/run.hpp"
+#include "viz/headless.hpp"
 #include "viz/osmesa_fov.hpp"
 #include "viz/png.hpp"
 
@@ -35,7 +38,10 @@ constexpr int kExitInternal = 3;
 
 const char* kUsage =
     "usage: ava run SCENARIO --out DIR [--seed N] [--quiet] [--snapshots] [--object-contrast]\n"
-    "               [--runs N [--jobs J] [--set PATH=V1,V2,...] [--keep-runs]]\n"
+    "               [--runs N [--jobs J] [--set PATH=V1,V2,...] [--keep-runs]] [--report] [--paraview]\n"
+    "       ava report RUN_DIR [--out DIR] [--scenario FILE] [--colormap viridis|jet] [--no-animation]\n"
+    "                  [--paraview] [--object-contrast]\n"
+    "       ava export RUN_DIR [--out DIR] [--scenario FILE]\n"
     "       ava validate SCENARIO\n"
     "       ava analyze RUN_DIR [--out DIR]\n"
     "       ava check SCENARIO --expect FILE [--junit OUT.xml] [--seed N] [--runs N [--jobs J]] [--object-contrast]\n"
@@ -49,6 +55,15 @@ const char* kUsage =
     "             transitions.csv, load.csv, critical_events.csv, summary.json);\n"
     "             prints per AOI glances and dwell, per critical event the verdict\n"
     "  validate   load and check SCENARIO only; prints what it holds\n"
+    "  report     draw the run in RUN_DIR (replayed from its run.json with the logged\n"
+    "             seed; the scenario must be unchanged) into DIR (default RUN_DIR):\n"
+    "             report.html (self-contained: verdict on the critical events,\n"
+    "             heatmaps, floor plan, timelines, load curves, key frames,\n"
+    "             animation, AOI table), report.md and the pictures in report/.\n"
+    "             For a Monte Carlo folder (monte_carlo.json) it adds P(unattended)\n"
+    "             per event (and against the swept value) and draws the first seed\n"
+    "  export     write the run for ParaView into DIR (default RUN_DIR/paraview):\n"
+    "             scene.vtp, heat.vtp, fixations.vtp, scanpath.vtp, run.pvd\n"
     "  check      run SCENARIO once (no files written) and hold its metrics against\n"
     "             the expectations FILE; one PASS/FAIL line each, then\n"
     "             'N passed, M failed'; exit 1 when any fails. --junit writes\n"
@@ -71,6 +86,12 @@ const char* kUsage =
     "  --set PATH=V1,V2,...  sweep: N runs per value of the scenario field PATH\n"
     "             (agents.stanley.distractibility=0.1,0.3,0.5)\n"
     "  --keep-runs  with --runs/--set, also each run's files in DIR/runs/seed_S/\n"
+    "  --report   after the run, write the report into DIR as `ava report` does\n"
+    "  --paraview after the run, write DIR/paraview/ as `ava export` does\n"
+    "  --scenario FILE  (report, export) the scenario, when run.json's path does\n"
+    "             not lead to it from here; its sha256 must match the run's\n"
+    "  --colormap viridis (default, perceptually uniform) or jet, for the heatmaps\n"
+    "  --no-animation  (report) skip the video (it needs ffmpeg)\n"
     "\n"
     "exit codes: 0 done, 1 a check failed, 2 bad input or usage, 3 internal error\n";
 
@@ -140,6 +161,127 @@ int cmd_analyze(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
+
+// What `ava report` and `run --report` share: the report of a run folder (or
+// of a run just made), with its Monte Carlo summary when there is one.
+struct ReportArgs {
+  std::optional<std::string> scenario;
+  ava::reports::ReportOptions opt;
+  bool object_contrast = false;
+  bool quiet = false;
+};
+
+int write_report_of(const std::string& out, ava::reports::RecordedRun& run, const ava::reports::MonteCarloSummary* mc,
+                    const ReportArgs& ra) {
+  try {
+    const auto done = ava::reports::write_report(out, run, mc, ra.opt);
+    for (const auto& n : done.notes) std::cerr << "ava: " << n << "\n";
+    if (!ra.quiet)
+      std::cout << out << ": report.html, report.md, report/ (" << done.pictures << " pictures, "
+                << done.key_frames << " key frames, " << done.animation_frames << " animation frames)"
+                << (ra.opt.paraview ? ", paraview/" : "") << "\n";
+    return kExitOk;
+  } catch (const ava::viz::DisplayError& e) {
+    std::cerr << "ava: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "ava: report failed: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
+
+/// Replays RUN_DIR (a single run, or the first seed of a Monte Carlo folder).
+int report_dir(const std::string& dir, const std::string& out, const ReportArgs& ra, bool paraview_only) {
+  try {
+    std::optional<ava::reports::MonteCarloSummary> mc = ava::reports::read_monte_carlo(dir);
+    ava::reports::RecordedRun run;
+    if (mc && !fs::exists(fs::path(dir) / "run.json")) {
+      // A Monte Carlo folder: its first seed, drawn as a representative run.
+      const auto& b = mc->blocks.front();
+      const std::string path = ra.scenario.value_or(b.scenario);
+      std::unique_ptr<ava::Scenario> sc;
+      if (b.set.empty()) {
+        sc = std::make_unique<ava::Scenario>(ava::load_scenario(path));
+      } else {
+        const auto eq = b.set.find('=');
+        sc = std::make_unique<ava::Scenario>(
+            ava::reports::load_with_override(path, b.set.substr(0, eq), b.set.substr(eq + 1)));
+      }
+      run = ava::reports::record_run(std::move(sc), b.first_seed,
+                                     ra.object_contrast ? "object-contrast" : "osmesa-snapshot");
+      run.note = "the first seed of the Monte Carlo in " + dir + (b.set.empty() ? "" : " (" + b.set + ")");
+    } else {
+      run = ava::reports::replay_run(dir, ra.scenario);
+    }
+    if (paraview_only) {
+      const int steps = ava::reports::write_paraview_files(out, run);
+      if (!ra.quiet)
+        std::cout << out << ": scene.vtp, heat.vtp, fixations.vtp, scanpath.vtp, run.pvd (" << steps << " time steps)\n";
+      return kExitOk;
+    }
+    return write_report_of(out, run, mc ? &*mc : nullptr, ra);
+  } catch (const ava::reports::ReportError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const ava::ScenarioError& e) {
+    return report(e);
+  } catch (const ava::reports::SweepError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const ava::viz::MeshError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "ava: " << (paraview_only ? "export" : "report") << " failed: " << e.what() << "\n";
+    return kExitInternal;
+  }
+}
+
+// `ava report RUN_DIR` and `ava export RUN_DIR`.
+int cmd_report(const std::vector<std::string>& args, bool paraview_only) {
+  std::optional<std::string> dir, out;
+  ReportArgs ra;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--out" || a == "--scenario" || (!paraview_only && a == "--colormap")) {
+      if (i + 1 >= args.size() || args[i + 1].rfind("--", 0) == 0) return usage_error(a + " needs a value");
+      const std::string& v = args[++i];
+      if (a == "--out") out = v;
+      else if (a == "--scenario") ra.scenario = v;
+      else if (v == "viridis") ra.opt.colormap = ava::viz::Colormap::Viridis;
+      else if (v == "jet") ra.opt.colormap = ava::viz::Colormap::Jet;
+      else return usage_error("--colormap expects viridis or jet, got '" + v + "'");
+    } else if (!paraview_only && a == "--no-animation") {
+      ra.opt.animation = false;
+    } else if (!paraview_only && a == "--paraview") {
+      ra.opt.paraview = true;
+    } else if (a == "--object-contrast") {
+      ra.object_contrast = true;
+    } else if (a == "--quiet") {
+      ra.quiet = true;
+    } else if (a.rfind("--", 0) == 0) {
+      return usage_error("unknown option '" + a + "'");
+    } else if (!dir) {
+      dir = a;
+    } else {
+      return usage_error("unexpected argument '" + a + "'");
+    }
+  }
+  const char* cmd = paraview_only ? "export" : "report";
+  if (!dir) return usage_error(std::string(cmd) + " needs a RUN_DIR (the --out folder of an `ava run`)");
+  std::error_code ec;
+  if (!fs::is_directory(*dir, ec)) {
+    std::cerr << *dir << ": not a folder; expected the --out folder of an `ava run`\n";
+    return kExitBadInput;
+  }
+  std::string target = out.value_or(paraview_only ? (fs::path(*dir) / "paraview").string() : *dir);
+  if (!paraview_only) {
+    if (fs::exists(target, ec) && !fs::is_directory(target, ec)) return usage_error("--out " + target + " is not a folder");
+    fs::create_directories(target, ec);
+  }
+  return report_dir(*dir, target, ra, paraview_only);
+}
+
 int cmd_validate(const std::vector<std::string>& args) {
   if (args.size() != 1) return usage_error("validate takes one SCENARIO");
   try {
@@ -159,6 +301,7 @@ int cmd_run(const std::vector<std::string>& args) {
   bool quiet = false, snapshots = false, object_contrast = false;
   ava::app::MonteCarloArgs mc;  // --runs / --jobs / --set / --keep-runs
   bool monte_carlo = false;
+  bool want_report = false, want_paraview = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--out" || a == "--seed" || a == "--runs" || a == "--jobs" || a == "--set") {
@@ -185,6 +328,10 @@ int cmd_run(const std::vector<std::string>& args) {
       object_contrast = true;
     } else if (a == "--keep-runs") {
       mc.keep_runs = true;
+    } else if (a == "--report") {
+      want_report = true;
+    } else if (a == "--paraview") {
+      want_paraview = true;
     } else if (a.rfind("--", 0) == 0) {
       return usage_error("unknown option '" + a + "'");
     } else if (!scenario) {
@@ -204,16 +351,25 @@ int cmd_run(const std::vector<std::string>& args) {
     mc.seed = seed;
     mc.quiet = quiet;
     mc.object_contrast = object_contrast;
-    return ava::app::run_monte_carlo_command(mc);
+    const int rc = ava::app::run_monte_carlo_command(mc);
+    if (rc != kExitOk || (!want_report && !want_paraview)) return rc;
+    ReportArgs ra;
+    ra.quiet = quiet;
+    ra.object_contrast = object_contrast;
+    int rr = kExitOk;
+    if (want_report) rr = report_dir(*out, *out, ra, false);
+    if (rr == kExitOk && want_paraview) rr = report_dir(*out, (fs::path(*out) / "paraview").string(), ra, true);
+    return rr;
   }
   if (snapshots && object_contrast) return usage_error("--snapshots needs the rendered snapshot, not --object-contrast");
   if (!out) return usage_error("run needs --out DIR");
-  ava::Scenario sc;
+  std::unique_ptr<ava::Scenario> sc_owned;
   try {
-    sc = ava::load_scenario(*scenario);
+    sc_owned = std::make_unique<ava::Scenario>(ava::load_scenario(*scenario));
   } catch (const ava::ScenarioError& e) {
     return report(e);
   }
+  const ava::Scenario& sc = *sc_owned;
   std::error_code ec;
   if (fs::exists(*out, ec) && !fs::is_directory(*out, ec))
     return usage_error("--out " + *out + " exists and is not a folder");
@@ -248,7 +404,11 @@ int cmd_run(const std::vector<std::string>& args) {
       }
     }
     ava::RunWriter writer(sc, *out);
-    ava::reports::RunStatistics stats(sc);
+    auto stats_owned = std::make_unique<ava::reports::RunStatistics>(sc);
+    ava::reports::RunStatistics& stats = *stats_owned;
+    // The report's pictures are drawn from the run itself, not a replay.
+    std::unique_ptr<ava::reports::RunRecorder> recorder;
+    if (want_report || want_paraview) recorder = std::make_unique<ava::reports::RunRecorder>(sc);
     const auto t0 = std::chrono::steady_clock::now();  // progress display only, never the simulation
     auto last = t0;
     bool shown = false;
@@ -257,6 +417,7 @@ int cmd_run(const std::vector<std::string>& args) {
                                                [&](const ava::SimState& s, const ava::FrameLog& log) {
                                                  writer.on_frame(log);
                                                  stats.on_frame(log);
+                                                 if (recorder) recorder->on_frame(s, log);
                                                  if (!progress) return;
                                                  const auto now = std::chrono::steady_clock::now();
                                                  if (now - t0 < std::chrono::seconds(1) ||
@@ -273,6 +434,22 @@ int cmd_run(const std::vector<std::string>& args) {
     ava::reports::write_files_atomically(*out, stats.files());
     writer.commit(st, st.fov ? st.fov->name() : "none");
     if (!quiet) std::cout << stats.table();
+    if (recorder) {
+      ava::reports::RecordedRun run;
+      run.seed = seed.value_or(sc.settings.seed);
+      run.field_of_view = st.fov ? st.fov->name() : "none";
+      run.stats = std::move(stats_owned);
+      run.recorder = std::move(recorder);
+      run.scenario = std::move(sc_owned);
+      fov.reset();  // the report makes its own OSMesa contexts
+      ReportArgs ra;
+      ra.quiet = quiet;
+      if (want_paraview) {
+        const int steps = ava::reports::write_paraview_files((fs::path(*out) / "paraview").string(), run);
+        if (!quiet) std::cout << *out << "/paraview: " << steps << " time steps\n";
+      }
+      if (want_report) return write_report_of(*out, run, nullptr, ra);
+    }
   } catch (const std::exception& e) {
     std::cerr << "ava: run failed: " << e.what() << "\n";
     if (created) fs::remove_all(*out, ec);
@@ -399,5 +576,7 @@ int main(int argc, char** argv) {
   if (cmd == "validate") return cmd_validate(args);
   if (cmd == "analyze") return cmd_analyze(args);
   if (cmd == "check") return cmd_check(args);
+  if (cmd == "report") return cmd_report(args, false);
+  if (cmd == "export") return cmd_report(args, true);
   return usage_error("unknown command '" + cmd + "'");
 }

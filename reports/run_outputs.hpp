@@ -57,6 +57,13 @@ class RunStatistics {
   const std::vector<analysis::CriticalOutcome>& critical() const { return critical_; }
   const std::vector<analysis::Collision>& collisions() const { return collisions_; }
   const std::vector<analysis::AoiMetrics>& aoi_metrics() const { return metrics_; }
+  // For the report's pictures (valid after finish()).
+  const std::vector<analysis::Fixation>& fixations() const { return fixations_; }  ///< by agent, then start frame
+  const std::vector<analysis::Aoi>& aois() const { return aois_; }                 ///< by name, groups expanded
+  const std::vector<LoadRow>& load() const { return load_; }                       ///< per frame and agent
+  const std::vector<double>& achieved_hz() const { return achieved_hz_; }          ///< Hz, per load() row
+  const std::vector<analysis::DrivingCriteria>& driving() const { return driving_; }
+  double run_s() const { return run_s_; }                                          ///< s
 
  private:
   std::vector<std::string> expand(const std::vector<std::string>& names) const;

@@ -23,3 +23,5 @@ add_dependencies(app_test_cli ava)
 add_dependencies(app_test_cli_check ava)
 add_dependencies(app_test_cli_monte_carlo ava)
 add_dependencies(app_test_cli_analyze ava)
+# The report tests run `ava run --report` and `ava export`.
+add_dependencies(reports_test_report ava)

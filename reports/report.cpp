@@ -1,0 +1,744 @@
+#include "reports/report.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "analysis/glances.hpp"
+#include "sim/loader.hpp"
+#include "sim/run.hpp"
+#include "reports/sweep.hpp"
+#include "viz/charts.hpp"
+#include "viz/headless.hpp"
+#include "viz/offscreen.hpp"
+#include "viz/osmesa_fov.hpp"
+#include "viz/paraview.hpp"
+#include "viz/scene_mesh.hpp"
+#include "viz/scene_pictures.hpp"
+#include "viz/snapshot.hpp"
+#include "viz/video.hpp"
+
+namespace fs = std::filesystem;
+
+namespace ava::reports {
+namespace {
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw ReportError(p.string() + ": cannot be read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_file(const fs::path& p, const std::string& bytes) {
+  std::ofstream o(p, std::ios::binary);
+  o << bytes;
+  o.close();
+  if (!o) throw std::runtime_error("cannot write " + p.string());
+}
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+std::string md_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '|' || c == '*' || c == '_') o += '\\';
+    o += c;
+  }
+  return o;
+}
+
+std::string base64(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) |
+                       static_cast<unsigned char>(in[i + 2]);
+    out += t[v >> 18];
+    out += t[(v >> 12) & 63];
+    out += t[(v >> 6) & 63];
+    out += t[v & 63];
+  }
+  if (i < in.size()) {
+    unsigned v = static_cast<unsigned char>(in[i]) << 16;
+    if (i + 1 < in.size()) v |= static_cast<unsigned char>(in[i + 1]) << 8;
+    out += t[v >> 18];
+    out += t[(v >> 12) & 63];
+    out += i + 1 < in.size() ? t[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+Level parse_level(const std::string& s) {
+  if (s == "exogenous") return Level::Exogenous;
+  if (s == "spontaneous") return Level::Spontaneous;
+  return Level::Intentional;
+}
+
+/// A YAML (JSON) node that must be there.
+YAML::Node need(const YAML::Node& n, const std::string& key, const std::string& file) {
+  const YAML::Node v = n[key];
+  if (!v) {
+    const auto m = n.Mark();
+    throw ReportError(file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) +
+                      ": expected a field \"" + key + "\"");
+  }
+  return v;
+}
+
+template <class T>
+T as(const YAML::Node& n, const std::string& file, const std::string& what) {
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    const auto m = n.Mark();
+    throw ReportError(file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": expected " +
+                      what);
+  }
+}
+
+YAML::Node load_json(const fs::path& p) {
+  const std::string text = read_file(p);
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ReportError(p.string() + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                      ": expected JSON (" + e.msg + ")");
+  }
+}
+
+std::unique_ptr<FieldOfView> make_fov(const Scenario& sc, const std::string& name) {
+  if (name == "object-contrast" || name == "none") return nullptr;
+  return std::make_unique<viz::OsmesaFieldOfView>(sc, viz::SnapshotSink{});
+}
+
+// ---------------------------------------------------------------- picture inputs
+
+std::vector<analysis::Fixation> fixations_of_agent(const RecordedRun& run, int agent) {
+  return analysis::fixations_of(run.stats->fixations(), run.scenario->agents[static_cast<std::size_t>(agent)].name);
+}
+
+}  // namespace
+
+viz::TimelineInput timeline_input(const RecordedRun& run, int agent) {
+  const Scenario& sc = *run.scenario;
+  const auto mine = fixations_of_agent(run, agent);
+  viz::TimelineInput in;
+  in.agent = sc.agents[static_cast<std::size_t>(agent)].name;
+  in.run_s = run.stats->run_s();
+  std::vector<std::pair<double, viz::TimelineLane>> lanes;
+  for (const analysis::Aoi& aoi : run.stats->aois()) {
+    const auto gl = analysis::glances(mine, aoi);
+    if (gl.empty()) continue;
+    viz::TimelineLane lane;
+    lane.aoi = aoi.name;
+    for (const auto& g : gl) lane.glances.push_back({g.start_s, g.end_s, parse_level(mine[g.first_fixation].level)});
+    lanes.emplace_back(gl.front().start_s, std::move(lane));
+  }
+  // Lanes in the order the AOIs were first looked at: the timeline reads top-down like the run.
+  std::stable_sort(lanes.begin(), lanes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [t, l] : lanes) in.lanes.push_back(std::move(l));
+  for (const auto& o : run.stats->critical())
+    if (o.agent == in.agent) {
+      viz::CriticalSpan s;
+      s.name = o.name;
+      s.agent = agent;
+      s.onset_s = o.onset_s;
+      s.end_s = o.onset_s + o.deadline_s;
+      s.attended = o.attended;
+      s.latency_ms = o.latency_ms;
+      in.events.push_back(s);
+    }
+  for (const auto& c : run.stats->collisions())
+    if (c.agent == in.agent) in.collisions.push_back({c.time_s, c.figure});
+  return in;
+}
+
+viz::LoadSeries load_input(const RecordedRun& run, int agent, const viz::TimelineInput& tl) {
+  viz::LoadSeries s;
+  s.agent = tl.agent;
+  const auto& rows = run.stats->load();
+  const auto& ach = run.stats->achieved_hz();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].agent != agent) continue;
+    s.t_s.push_back(rows[i].time_s);
+    s.intention.push_back(rows[i].intention);
+    s.plist.push_back(rows[i].plist);
+    s.active_nets.push_back(rows[i].active_nets);
+    s.demanded_hz.push_back(rows[i].demanded_hz);
+    s.achieved_hz.push_back(ach[i]);
+  }
+  s.events = tl.events;
+  return s;
+}
+
+namespace {
+
+std::vector<viz::PlanLabel> plan_labels(const Scenario& sc) {
+  std::vector<viz::PlanLabel> out;
+  std::map<std::string, Vec3> at;
+  for (const Figure& f : sc.figures) {
+    at[f.name] = f.position;
+    if (f.agent < 0) out.push_back({f.name, f.position});
+  }
+  for (const AoiGroup& g : sc.aois) {
+    Vec3 c = Vec3::Zero();
+    int n = 0;
+    for (const std::string& m : g.members) {
+      const auto it = at.find(m.substr(0, m.find('.')));
+      if (it != at.end()) {
+        c += it->second;
+        ++n;
+      }
+    }
+    if (n > 0) out.push_back({"[" + g.name + "]", c / n + Vec3(0, -0.6, 0)});
+  }
+  return out;
+}
+
+/// Frames where a key frame is drawn: each critical onset, then the frames
+/// where agent 0's gaze changed target, thinned evenly to `max_frames` in all.
+std::vector<std::pair<std::size_t, std::string>> key_frame_indices(const RecordedRun& run, int max_frames) {
+  const auto& frames = run.recorder->frames();
+  std::vector<std::pair<std::size_t, std::string>> onsets, changes;
+  for (const auto& o : run.stats->critical()) {
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < frames.size(); ++i)
+      if (std::abs(frames[i].time_s - o.onset_s) < std::abs(frames[best].time_s - o.onset_s)) best = i;
+    if (!frames.empty()) onsets.emplace_back(best, o.name + " begins");
+  }
+  std::string last;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const auto& a = frames[i].agents.front();
+    if (!a.has_target || a.target == last) continue;
+    last = a.target;
+    changes.emplace_back(i, "gaze moves to " + a.target);
+  }
+  std::vector<std::pair<std::size_t, std::string>> out = onsets;
+  const int room = std::max(0, max_frames - static_cast<int>(out.size()));
+  if (static_cast<int>(changes.size()) <= room) {
+    out.insert(out.end(), changes.begin(), changes.end());
+  } else if (room > 0) {
+    for (int k = 0; k < room; ++k) out.push_back(changes[static_cast<std::size_t>(k) * changes.size() / room]);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+            out.end());
+  return out;
+}
+
+struct Picture {
+  std::string file;     ///< name in report/
+  std::string title;
+  std::string caption;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------- runs
+
+RecordedRun record_run(std::unique_ptr<Scenario> sc, std::uint64_t seed, const std::string& field_of_view) {
+  RecordedRun r;
+  r.seed = seed;
+  r.field_of_view = field_of_view;
+  r.stats = std::make_unique<RunStatistics>(*sc);
+  r.recorder = std::make_unique<RunRecorder>(*sc);
+  std::unique_ptr<FieldOfView> fov = make_fov(*sc, field_of_view);
+  const SimState st = run_scenario(*sc, seed, fov.get(), [&](const SimState& s, const FrameLog& log) {
+    r.stats->on_frame(log);
+    r.recorder->on_frame(s, log);
+  });
+  r.stats->finish(st);
+  r.field_of_view = st.fov ? st.fov->name() : "none";
+  r.scenario = std::move(sc);
+  return r;
+}
+
+RecordedRun replay_run(const std::string& run_dir, const std::optional<std::string>& scenario_path) {
+  const fs::path dir(run_dir);
+  const fs::path run_json = dir / "run.json";
+  if (!fs::exists(run_json))
+    throw ReportError(run_json.string() + ": not found; expected the --out folder of an `ava run`");
+  const std::string file = run_json.string();
+  const YAML::Node j = load_json(run_json);
+  const YAML::Node scn = need(j, "scenario", file);
+  const std::string logged_path = as<std::string>(need(scn, "path", file), file, "the scenario's path as a string");
+  const std::string sha = as<std::string>(need(scn, "sha256", file), file, "the scenario's sha256 as a string");
+  const std::uint64_t seed = as<std::uint64_t>(need(j, "seed", file), file, "the seed, a non-negative integer");
+  const std::string fov_name =
+      as<std::string>(need(need(j, "settings", file), "field_of_view", file), file, "the field of view's name");
+  const std::string path = scenario_path.value_or(logged_path);
+  if (!fs::exists(path))
+    throw ReportError(file + ": the scenario " + path +
+                      " it names is not there (relative to the folder ava was started in); pass --scenario FILE");
+  auto sc = std::make_unique<Scenario>(load_scenario(path));
+  if (sc->sha256 != sha)
+    throw ReportError(file + ": the scenario " + path + " has changed since the run (sha256 " + sc->sha256.substr(0, 12) +
+                      "..., the run logged " + sha.substr(0, 12) + "...); run it again");
+  RecordedRun r = record_run(std::move(sc), seed, fov_name);
+  // The replay must be the run: same statistics to the byte.
+  const fs::path summary = dir / "summary.json";
+  if (fs::exists(summary)) {
+    std::string replayed;
+    for (const auto& [name, bytes] : r.stats->files())
+      if (name == "summary.json") replayed = bytes;
+    if (replayed != read_file(summary))
+      throw ReportError(summary.string() + ": differs from a replay of " + path + " with seed " + std::to_string(seed) +
+                        " (the run was made by another version of ava, or its files were edited)");
+  }
+  r.note = "replayed from " + run_dir + " (seed " + std::to_string(seed) + ", statistics identical to the run's)";
+  return r;
+}
+
+std::optional<MonteCarloSummary> read_monte_carlo(const std::string& dir) {
+  const fs::path p = fs::path(dir) / "monte_carlo.json";
+  if (!fs::exists(p)) return std::nullopt;
+  const std::string file = p.string();
+  const YAML::Node j = load_json(p);
+  MonteCarloSummary mc;
+  mc.path = file;
+  auto block = [&](const YAML::Node& b) {
+    MonteCarloBlockSummary s;
+    if (b["set"]) s.set = as<std::string>(b["set"], file, "the swept value as a string");
+    s.scenario = as<std::string>(need(b, "scenario", file), file, "the scenario's path");
+    s.first_seed = as<std::uint64_t>(need(b, "first_seed", file), file, "the first seed");
+    s.runs = as<int>(need(b, "runs", file), file, "the number of runs");
+    for (const YAML::Node& e : need(b, "critical_events", file)) {
+      EventSummary ev;
+      ev.event = as<std::string>(need(e, "event", file), file, "the event's name");
+      ev.unattended.trials = as<int>(need(e, "runs", file), file, "runs");
+      ev.unattended.successes = as<int>(need(e, "unattended_runs", file), file, "unattended_runs");
+      ev.unattended = wilson_interval(ev.unattended.successes, ev.unattended.trials);
+      s.events.push_back(ev);
+    }
+    mc.blocks.push_back(std::move(s));
+  };
+  if (j.IsSequence()) {
+    for (const YAML::Node& b : j) block(b);
+  } else if (j.IsMap()) {
+    block(j);
+  } else {
+    throw ReportError(file + ":1:1: expected a Monte Carlo summary (an object or a list of them)");
+  }
+  if (mc.blocks.empty()) throw ReportError(file + ":1:1: expected at least one block of runs");
+  return mc;
+}
+
+int write_paraview_files(const std::string& dir, const RecordedRun& run) {
+  const auto meshes = viz::build_scene_meshes(*run.scenario);
+  const auto fix = run.recorder->fixations();
+  const viz::HeatField heat = viz::heat_field(*run.scenario, meshes, fix, -1);
+  return viz::write_paraview(dir, *run.scenario, meshes, heat, run.recorder->frames(), fix);
+}
+
+// ---------------------------------------------------------------- the report
+
+namespace {
+
+ReportSummary write_report_files(const std::string& out_dir, const RecordedRun& run, const MonteCarloSummary* mc,
+                                 const ReportOptions& opt) {
+  const Scenario& sc = *run.scenario;
+  const RunStatistics& stats = *run.stats;
+  ReportSummary summary;
+  const fs::path out(out_dir);
+  const fs::path tmp = out / ".report.tmp";
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp);
+  std::vector<Picture> pictures;
+  auto save = [&](const viz::Image& img, const std::string& name, const std::string& title, const std::string& caption) {
+    viz::write_png((tmp / name).string(), img);
+    pictures.push_back({name, title, caption});
+  };
+
+  const viz::XDisplay display = viz::XDisplay::acquire();
+  const auto meshes = viz::build_scene_meshes(sc);
+  const auto fixations = run.recorder->fixations();
+  const auto& frames = run.recorder->frames();
+  const int agents = static_cast<int>(sc.agents.size());
+
+  // Where the attention went.
+  const viz::HeatField heat = viz::heat_field(sc, meshes, fixations, -1);
+  // The workspace camera frames where the tasks are (key_frame_camera), not
+  // the whole ground: at 1 degree of visual angle the spots are small.
+  const viz::ViewCamera kcam = viz::key_frame_camera(sc, meshes);
+  {
+    const auto pic = viz::heatmap_picture(display, sc, meshes, heat, kcam, 1600, 900, opt.colormap,
+                                          "Fixation density, all agents");
+    save(pic.image, "heatmap_scene.png", "Gaze heatmap on the workspace",
+         "Duration-weighted fixation density on the scene's surfaces (Gaussian of 1 degree of visual angle at each "
+         "fixation's distance), as a percentage of the hottest spot; uncoloured surfaces were not looked at. Moving "
+         "figures carry their heat and are drawn where they started. Camera: behind the first agent, 30 degrees to "
+         "its left and 35 degrees up, framing the agents and everything their requests name.");
+  }
+  viz::SnapshotRenderer snap(sc, sc.settings.snapshot.width, sc.settings.snapshot.height);
+  for (int a = 0; a < std::min(agents, 4); ++a) {
+    const std::string& name = sc.agents[static_cast<std::size_t>(a)].name;
+    const viz::HeatField mine = agents > 1 ? viz::heat_field(sc, meshes, fixations, a) : heat;
+    const auto pic = viz::heatmap_picture(
+        display, sc, meshes, mine,
+        viz::agent_start_camera(sc, a, sc.settings.snapshot.width, sc.settings.snapshot.height), 1600, 640,
+        opt.colormap, "Fixation density, seen from " + name + "'s start pose");
+    save(pic.image, "heatmap_" + name + "_start.png", "Heatmap from " + name + "'s start pose",
+         "The same density seen from the agent's eyes where it started, head and eyes straight ahead.");
+    save(viz::agent_eye_heatmap(sc, meshes, snap, fixations, a, opt.colormap), "heatmap_" + name + "_eye.png",
+         "Agent's-eye heatmap: " + name,
+         "Fixation points of the whole run over the agent's field-of-view snapshot at its start, the way eye "
+         "tracking draws a heatmap over the stimulus.");
+  }
+  {
+    const auto pic = viz::floor_plan(display, sc, meshes, frames, fixations, plan_labels(sc), 1600, 1000);
+    save(pic.image, "floor_plan.png", "Floor plan",
+         "Top-down: each agent's path, a gaze ray to every fixation coloured by level (blue intentional, orange "
+         "exogenous, green spontaneous), the AOIs labelled.");
+  }
+  std::vector<viz::TimelineInput> timelines;
+  for (int a = 0; a < agents; ++a) {
+    timelines.push_back(timeline_input(run, a));
+    const std::string& name = sc.agents[static_cast<std::size_t>(a)].name;
+    save(viz::timeline_picture(display, timelines.back()).image, "timeline_" + name + ".png",
+         "Timeline: " + name,
+         "One lane per area of interest, its glances (ISO 15007: transition in and dwell) as bars coloured by level; "
+         "the critical events from onset to deadline, green when attended (latency given), red when unattended; "
+         "collisions marked.");
+    save(viz::load_picture(display, load_input(run, a, timelines.back())).image, "load_" + name + ".png",
+         "Cognitive load: " + name,
+         "IntentionList and PList length and the active nets, and the sampling rate the monitoring demands against "
+         "the rate achieved (trailing 5 s), with the critical events shaded.");
+  }
+
+  // Key frames (seed Figs. 4.8-4.15) and the animation.
+  SimState scratch = make_state(sc, run.seed);
+  struct KeyFrame {
+    std::string file, why;
+    const viz::SceneFrame* f;
+  };
+  std::vector<KeyFrame> keys;
+  {
+    viz::SceneFrameRenderer ren(display, sc, meshes, 1280, 720, kcam);
+    for (const auto& [i, why] : key_frame_indices(run, opt.max_key_frames)) {
+      const viz::SceneFrame& f = frames[i];
+      const viz::Image inset = viz::agent_view(sc, snap, scratch, f, 0, 400);
+      char name[64];
+      std::snprintf(name, sizeof name, "key_frame_%06lld.png", static_cast<long long>(f.frame));
+      viz::write_png((tmp / name).string(), ren.render(f, 0, &inset));
+      keys.push_back({name, why, &f});
+    }
+  }
+  summary.key_frames = static_cast<int>(keys.size());
+  std::string video_file;
+  if (opt.animation && !frames.empty()) {
+    try {
+      const int w = 960, h = 540;
+      int every = std::max(1, static_cast<int>(std::lround(sc.settings.frame_rate_hz / opt.animation_fps)));
+      while (static_cast<int>(frames.size()) / every > opt.max_animation_frames) ++every;
+      const double fps = sc.settings.frame_rate_hz / every;
+      viz::WebmWriter video((tmp / "animation.webm").string(), w, h, fps);
+      viz::SceneFrameRenderer ren(display, sc, meshes, w, h, kcam);
+      for (std::size_t i = 0; i < frames.size(); i += static_cast<std::size_t>(every)) {
+        const viz::Image inset = viz::agent_view(sc, snap, scratch, frames[i], 0, 300);
+        video.add(ren.render(frames[i], 0, &inset));
+      }
+      video.finish();
+      summary.animation_frames = video.frames();
+      video_file = "animation.webm";
+    } catch (const viz::VideoError& e) {
+      summary.notes.push_back(e.what());
+    }
+  }
+
+  // Monte Carlo.
+  if (mc) {
+    const MonteCarloBlockSummary& b0 = mc->blocks.front();
+    std::vector<viz::ProportionBar> bars;
+    for (const auto& e : b0.events)
+      bars.push_back({e.event, e.unattended.p, e.unattended.low, e.unattended.high, e.unattended.trials});
+    if (!bars.empty() && !mc->sweep())
+      save(viz::unattended_picture(display, bars).image, "mc_unattended.png", "Monte Carlo: P(unattended)",
+           "Per critical event, the share of " + std::to_string(b0.runs) +
+               " runs in which it went unattended, with its Wilson 95 % interval.");
+    if (mc->sweep()) {
+      viz::SweepInput sw;
+      sw.parameter = b0.set.substr(0, b0.set.find('='));
+      std::map<std::string, viz::SweepCurve> curves;
+      for (const auto& b : mc->blocks) {
+        double x = 0;
+        try {
+          x = std::stod(b.set.substr(b.set.find('=') + 1));
+        } catch (const std::exception&) {
+          continue;  // a non-numeric sweep has no axis; the table still shows it
+        }
+        for (const auto& e : b.events) {
+          auto& c = curves[e.event];
+          c.event = e.event;
+          c.x.push_back(x);
+          c.p.push_back(e.unattended.p);
+          c.low.push_back(e.unattended.low);
+          c.high.push_back(e.unattended.high);
+        }
+      }
+      for (auto& [n, c] : curves) sw.curves.push_back(c);
+      if (!sw.curves.empty())
+        save(viz::sweep_picture(display, sw).image, "mc_sweep.png", "Monte Carlo sweep",
+             "P(unattended) of each critical event against " + sw.parameter + ", with Wilson 95 % intervals.");
+    }
+  }
+  summary.pictures = static_cast<int>(pictures.size()) + summary.key_frames;
+
+  // ---- the documents
+  const auto& crit = stats.critical();
+  const auto& coll = stats.collisions();
+  const int unattended = static_cast<int>(std::count_if(crit.begin(), crit.end(), [](const auto& o) { return !o.attended; }));
+  std::string verdict_line;
+  if (crit.empty() && coll.empty()) {
+    verdict_line = "No critical events are defined for this scenario and there were no collisions.";
+  } else {
+    verdict_line = std::to_string(crit.size()) + " critical event onset(s), " + std::to_string(unattended) +
+                   " unattended; " + std::to_string(coll.size()) + " collision(s).";
+  }
+  const bool bad = unattended > 0 || !coll.empty();
+
+  std::string h;
+  h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>AVA report: " +
+       html_escape(sc.path) + "</title>\n<style>\n"
+       "body{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222;line-height:1.4}\n"
+       "table{border-collapse:collapse;margin:0.5em 0 1.5em}td,th{border:1px solid #bbb;padding:3px 8px;text-align:left}\n"
+       "th{background:#eee}td.n{text-align:right}.bad{color:#b00;font-weight:bold}.ok{color:#070;font-weight:bold}\n"
+       "figure{margin:1.5em 0}img,video{max-width:100%;border:1px solid #ccc}figcaption{color:#555;font-size:90%}\n"
+       ".keys{display:grid;grid-template-columns:1fr 1fr;gap:12px}.verdict{font-size:120%;padding:0.5em 1em;border-radius:4px}\n"
+       ".verdict.bad{background:#fde8e8}.verdict.ok{background:#e8f6e8}\n</style>\n</head>\n<body>\n";
+  h += "<h1>AVA report</h1>\n<table>\n";
+  auto meta = [&](const std::string& k, const std::string& v) { h += "<tr><th>" + k + "</th><td>" + html_escape(v) + "</td></tr>\n"; };
+  meta("scenario", sc.path);
+  meta("sha256", sc.sha256);
+  meta("seed", std::to_string(run.seed));
+  meta("run", fmt("%.2f s", stats.run_s()) + ", " + std::to_string(frames.size()) + " frames at " +
+                  fmt("%g Hz", sc.settings.frame_rate_hz));
+  std::string names;
+  for (const auto& a : sc.agents) names += (names.empty() ? "" : ", ") + a.name;
+  meta("agents", names);
+  meta("field of view", run.field_of_view);
+  meta("made by", "ava " AVA_VERSION);
+  if (!run.note.empty()) meta("source", run.note);
+  h += "</table>\n";
+
+  // Verdict first: what was missed.
+  h += "<h2>Critical events</h2>\n<p class=\"verdict " + std::string(bad ? "bad" : "ok") + "\">" +
+       html_escape(verdict_line) + "</p>\n";
+  if (mc) {
+    h += "<h3>Monte Carlo</h3>\n<table>\n<tr>" + std::string(mc->sweep() ? "<th>set</th>" : "") +
+         "<th>event</th><th>runs</th><th>unattended</th><th>P(unattended)</th><th>Wilson 95 %</th></tr>\n";
+    for (const auto& b : mc->blocks)
+      for (const auto& e : b.events)
+        h += "<tr>" + (mc->sweep() ? "<td>" + html_escape(b.set) + "</td>" : std::string()) + "<td>" +
+             html_escape(e.event) + "</td><td class=\"n\">" + std::to_string(e.unattended.trials) +
+             "</td><td class=\"n\">" + std::to_string(e.unattended.successes) + "</td><td class=\"n\">" +
+             fmt("%.3f", e.unattended.p) + "</td><td>" + fmt("%.3f", e.unattended.low) + " to " +
+             fmt("%.3f", e.unattended.high) + "</td></tr>\n";
+    h += "</table>\n<p>Over " + std::to_string(mc->blocks.front().runs) + " runs per block from seed " +
+         std::to_string(mc->blocks.front().first_seed) + " (" + html_escape(mc->path) +
+         "). The pictures below show one of them: the run with the first seed.</p>\n";
+  }
+  if (!crit.empty() || !coll.empty()) {
+    h += "<table>\n<tr><th>event</th><th>agent</th><th>onset (s)</th><th>deadline (s)</th><th>verdict</th>"
+         "<th>latency (ms)</th><th>looked at instead</th></tr>\n";
+    for (const auto& o : crit) {
+      std::string instead;
+      for (const auto& s : o.looked_at_instead) instead += (instead.empty() ? "" : ", ") + s;
+      h += "<tr><td>" + html_escape(o.name) + "</td><td>" + html_escape(o.agent) + "</td><td class=\"n\">" +
+           fmt("%.2f", o.onset_s) + "</td><td class=\"n\">" + fmt("%.2f", o.deadline_s) + "</td><td class=\"" +
+           (o.attended ? "ok\">attended" : "bad\">UNATTENDED") + "</td><td class=\"n\">" +
+           (o.latency_ms ? fmt("%.0f", *o.latency_ms) : "-") + "</td><td>" + html_escape(instead) + "</td></tr>\n";
+    }
+    for (const auto& c : coll)
+      h += "<tr><td>collision with " + html_escape(c.figure) + "</td><td>" + html_escape(c.agent) +
+           "</td><td class=\"n\">" + fmt("%.2f", c.time_s) + "</td><td></td><td class=\"bad\">FAILURE</td><td></td><td></td></tr>\n";
+    h += "</table>\n";
+  }
+  for (const auto& d : stats.driving())
+    h += "<p>NHTSA visual-manual guideline (road ahead: " + html_escape(d.road) + "): longest off-road glance " +
+         fmt("%.2f s", d.longest_off_road_glance_s) + ", eyes off road " + fmt("%.2f s", d.total_eyes_off_road_s) +
+         " in all: <span class=\"" + (d.pass() ? "ok\">pass" : "bad\">FAIL") + "</span>.</p>\n";
+
+  auto embed = [&](const std::string& file, const std::string& alt) {
+    return "<img src=\"data:image/png;base64," + base64(read_file(tmp / file)) + "\" alt=\"" + html_escape(alt) + "\">";
+  };
+  h += "<h2>Where the attention went</h2>\n";
+  for (const Picture& p : pictures) {
+    if (p.file.rfind("mc_", 0) == 0) continue;
+    h += "<figure>\n<h3>" + html_escape(p.title) + "</h3>\n" + embed(p.file, p.title) + "\n<figcaption>" +
+         html_escape(p.caption) + "</figcaption>\n</figure>\n";
+  }
+  if (!keys.empty()) {
+    h += "<h2>Key frames</h2>\n<p>At each critical onset and where the gaze of " +
+         html_escape(sc.agents.front().name) +
+         " changed target: the scene with the line of sight (magenta), the agent's view inset top right, and the "
+         "lists as the seed's Figs. 4.8-4.15 show them.</p>\n<div class=\"keys\">\n";
+    for (const auto& k : keys) {
+      const auto& a = k.f->agents.front();
+      h += "<figure>" + embed(k.file, "frame " + std::to_string(k.f->frame)) + "<figcaption>" +
+           fmt("t = %.2f s", k.f->time_s) + ", frame " + std::to_string(k.f->frame) + ": " + html_escape(k.why) +
+           "<br>IntentionList: " + html_escape(a.intention_list.empty() ? "(empty)" : a.intention_list) +
+           "<br>PList: " + html_escape(a.plist.empty() ? "(empty)" : a.plist) +
+           "<br>Spontaneous Looking Active?: " + (a.spontaneous ? "yes" : "no") + "</figcaption></figure>\n";
+    }
+    h += "</div>\n";
+  }
+  h += "<h2>Animation</h2>\n";
+  if (!video_file.empty()) {
+    h += "<video controls muted src=\"data:video/webm;base64," + base64(read_file(tmp / video_file)) +
+         "\"></video>\n<p>" + std::to_string(summary.animation_frames) +
+         " frames of the whole run with the line of sight, the lists and the agent's view.</p>\n";
+  } else {
+    for (const auto& n : summary.notes) h += "<p>" + html_escape(n) + "</p>\n";
+  }
+  if (mc) {
+    h += "<h2>Monte Carlo</h2>\n";
+    for (const Picture& p : pictures)
+      if (p.file.rfind("mc_", 0) == 0)
+        h += "<figure>\n<h3>" + html_escape(p.title) + "</h3>\n" + embed(p.file, p.title) + "\n<figcaption>" +
+             html_escape(p.caption) + "</figcaption>\n</figure>\n";
+  }
+  // AOI metrics: the AOIs that were looked at.
+  h += "<h2>Areas of interest</h2>\n<table>\n<tr><th>agent</th><th>AOI</th><th>glances</th><th>mean glance (ms)</th>"
+       "<th>max glance (ms)</th><th>total glance time (ms)</th><th>dwell (ms)</th><th>time to first glance (ms)</th>"
+       "<th>fixations</th><th>visits</th></tr>\n";
+  auto n0 = [](double v) { return std::isnan(v) ? std::string("-") : fmt("%.0f", v); };
+  for (const auto& m : stats.aoi_metrics()) {
+    if (m.number_of_glances == 0) continue;
+    h += "<tr><td>" + html_escape(m.agent) + "</td><td>" + html_escape(m.aoi) + "</td><td class=\"n\">" +
+         std::to_string(m.number_of_glances) + "</td><td class=\"n\">" + n0(m.glance_duration_mean_ms) +
+         "</td><td class=\"n\">" + n0(m.glance_duration_max_ms) + "</td><td class=\"n\">" +
+         n0(m.total_glance_time_ms) + "</td><td class=\"n\">" + n0(m.dwell_time_total_ms) + "</td><td class=\"n\">" +
+         n0(m.time_to_first_glance_ms) + "</td><td class=\"n\">" + std::to_string(m.number_of_fixations) +
+         "</td><td class=\"n\">" + std::to_string(m.number_of_visits) + "</td></tr>\n";
+  }
+  h += "</table>\n<p>Every AOI, looked at or not, is in aoi_metrics.csv next to this report.</p>\n";
+  // A self-check a headless browser (or a reader) can see: how many pictures decoded.
+  h += "<script>\nwindow.addEventListener('load',function(){var im=document.images,n=0;"
+       "for(var i=0;i<im.length;i++){if(im[i].complete&&im[i].naturalWidth>0)n++;}"
+       "document.body.setAttribute('data-images-total',String(im.length));"
+       "document.body.setAttribute('data-images-loaded',String(n));"
+       "var vs=document.getElementsByTagName('video'),m=0;"
+       "document.body.setAttribute('data-videos-total',String(vs.length));"
+       "function seen(){m++;document.body.setAttribute('data-videos-loaded',String(m));}"
+       "for(var k=0;k<vs.length;k++){if(vs[k].readyState>=2)seen();else vs[k].addEventListener('loadeddata',seen);}"
+       "});\n</script>\n</body>\n</html>\n";
+
+  // report.md: the same, pictures in report/.
+  std::string md = "# AVA report: " + md_escape(sc.path) + "\n\n";
+  md += "- scenario: `" + sc.path + "` (sha256 `" + sc.sha256.substr(0, 16) + "...`)\n- seed: " +
+        std::to_string(run.seed) + "\n- run: " + fmt("%.2f s", stats.run_s()) + ", " + std::to_string(frames.size()) +
+        " frames\n- agents: " + md_escape(names) + "\n- field of view: " + run.field_of_view + "\n\n";
+  md += "## Critical events\n\n**" + std::string(bad ? "FAIL: " : "OK: ") + verdict_line + "**\n\n";
+  if (mc) {
+    md += "| " + std::string(mc->sweep() ? "set | " : "") + "event | runs | P(unattended) | Wilson 95 % |\n|" +
+          std::string(mc->sweep() ? "---|" : "") + "---|---:|---:|---|\n";
+    for (const auto& b : mc->blocks)
+      for (const auto& e : b.events)
+        md += "| " + (mc->sweep() ? md_escape(b.set) + " | " : std::string()) + md_escape(e.event) + " | " +
+              std::to_string(e.unattended.trials) + " | " + fmt("%.3f", e.unattended.p) + " | " +
+              fmt("%.3f", e.unattended.low) + " to " + fmt("%.3f", e.unattended.high) + " |\n";
+    md += "\n";
+  }
+  if (!crit.empty() || !coll.empty()) {
+    md += "| event | agent | onset (s) | verdict | latency (ms) | looked at instead |\n|---|---|---:|---|---:|---|\n";
+    for (const auto& o : crit) {
+      std::string instead;
+      for (const auto& s : o.looked_at_instead) instead += (instead.empty() ? "" : ", ") + s;
+      md += "| " + md_escape(o.name) + " | " + md_escape(o.agent) + " | " + fmt("%.2f", o.onset_s) + " | " +
+            (o.attended ? "attended" : "**UNATTENDED**") + " | " + (o.latency_ms ? fmt("%.0f", *o.latency_ms) : "-") +
+            " | " + md_escape(instead) + " |\n";
+    }
+    for (const auto& c : coll)
+      md += "| collision with " + md_escape(c.figure) + " | " + md_escape(c.agent) + " | " + fmt("%.2f", c.time_s) +
+            " | **FAILURE** | | |\n";
+    md += "\n";
+  }
+  md += "## Pictures\n\n";
+  for (const Picture& p : pictures) md += "### " + p.title + "\n\n![" + p.title + "](report/" + p.file + ")\n\n" + p.caption + "\n\n";
+  if (!keys.empty()) {
+    md += "## Key frames\n\n";
+    for (const auto& k : keys) {
+      const auto& a = k.f->agents.front();
+      md += "- " + fmt("t = %.2f s", k.f->time_s) + " (" + md_escape(k.why) + "): IntentionList: " +
+            md_escape(a.intention_list.empty() ? "(empty)" : a.intention_list) + " / PList: " +
+            md_escape(a.plist.empty() ? "(empty)" : a.plist) + " / Spontaneous Looking Active?: " +
+            (a.spontaneous ? "yes" : "no") + " ([picture](report/" + k.file + "))\n";
+    }
+    md += "\n";
+  }
+  if (!video_file.empty()) md += "Animation: [report/animation.webm](report/animation.webm)\n\n";
+  for (const auto& n : summary.notes) md += "Note: " + n + "\n\n";
+  md += "## Areas of interest\n\n| agent | AOI | glances | mean glance (ms) | total glance time (ms) | dwell (ms) | time to first glance (ms) |\n|---|---|---:|---:|---:|---:|---:|\n";
+  for (const auto& m : stats.aoi_metrics())
+    if (m.number_of_glances > 0)
+      md += "| " + md_escape(m.agent) + " | " + md_escape(m.aoi) + " | " + std::to_string(m.number_of_glances) + " | " +
+            n0(m.glance_duration_mean_ms) + " | " + n0(m.total_glance_time_ms) + " | " + n0(m.dwell_time_total_ms) +
+            " | " + n0(m.time_to_first_glance_ms) + " |\n";
+
+  // Into place: the pictures folder, then the two documents.
+  write_file(out / "report.html.tmp", h);
+  write_file(out / "report.md.tmp", md);
+  if (opt.paraview) {
+    viz::write_paraview((out / "paraview").string(), sc, meshes, heat, frames, fixations);
+    summary.files.push_back((out / "paraview").string());
+  }
+  const fs::path dir = out / "report", old = out / ".report.old";
+  fs::remove_all(old, ec);
+  if (fs::exists(dir)) fs::rename(dir, old);
+  fs::rename(tmp, dir);
+  fs::remove_all(old, ec);
+  fs::rename(out / "report.html.tmp", out / "report.html");
+  fs::rename(out / "report.md.tmp", out / "report.md");
+  summary.files.insert(summary.files.begin(), {(out / "report.html").string(), (out / "report.md").string(), dir.string()});
+  return summary;
+}
+
+}  // namespace
+
+ReportSummary write_report(const std::string& out_dir, const RecordedRun& run, const MonteCarloSummary* mc,
+                           const ReportOptions& opt) {
+  try {
+    return write_report_files(out_dir, run, mc, opt);
+  } catch (...) {
+    // Nothing half-written: the temporary pictures and documents go, the old report stays.
+    std::error_code ec;
+    const fs::path out(out_dir);
+    fs::remove_all(out / ".report.tmp", ec);
+    fs::remove(out / "report.html.tmp", ec);
+    fs::remove(out / "report.md.tmp", ec);
+    throw;
+  }
+}
+
+}  // namespace ava::reports

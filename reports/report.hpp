@@ -1,0 +1,98 @@
+// The report of a run (issue 5): report.html, one self-contained file with
+// every picture embedded, report.md for a terminal or a merge request (its
+// pictures in report/), and optionally the ParaView files in paraview/.
+// Everything is written under temporary names and renamed into place when
+// complete, so an interrupted report leaves the old one or none.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "reports/monte_carlo.hpp"
+#include "reports/run_outputs.hpp"
+#include "reports/run_recorder.hpp"
+#include "sim/scenario.hpp"
+#include "viz/heatmap.hpp"
+#include "viz/picture_inputs.hpp"
+
+namespace ava::reports {
+
+/// A run folder that cannot be reported: missing or foreign files, a
+/// scenario that changed since the run. what() names the file (and line and
+/// column where there is one) and what was expected.
+class ReportError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// One run, ready to be drawn: its scenario, statistics and recording.
+struct RecordedRun {
+  std::unique_ptr<Scenario> scenario;
+  std::unique_ptr<RunStatistics> stats;   ///< finished
+  std::unique_ptr<RunRecorder> recorder;
+  std::uint64_t seed = 0;
+  std::string field_of_view;              ///< "osmesa-snapshot" or "object-contrast"
+  std::string note;                       ///< where it came from, for the report's header
+};
+
+/// Runs `sc` with `seed`, recording it (the field of view as named).
+RecordedRun record_run(std::unique_ptr<Scenario> sc, std::uint64_t seed, const std::string& field_of_view);
+
+/// Replays the run in `run_dir` from its run.json: the scenario it names
+/// (or `scenario_path`), which must still have the logged sha256, with the
+/// logged seed and field of view; the replay's summary.json must equal the
+/// folder's. Throws ReportError.
+RecordedRun replay_run(const std::string& run_dir, const std::optional<std::string>& scenario_path = {});
+
+/// A Monte Carlo folder's monte_carlo.json, as the report shows it.
+struct MonteCarloBlockSummary {
+  std::string set;                    ///< "PATH=VALUE", empty without a sweep
+  std::string scenario;
+  std::uint64_t first_seed = 0;
+  int runs = 0;
+  std::vector<EventSummary> events;   ///< P(unattended) per critical event
+};
+struct MonteCarloSummary {
+  std::string path;                   ///< the monte_carlo.json read
+  std::vector<MonteCarloBlockSummary> blocks;
+  bool sweep() const { return !blocks.empty() && !blocks.front().set.empty(); }
+};
+/// Reads `dir`/monte_carlo.json; nullopt when the folder has none. Throws ReportError.
+std::optional<MonteCarloSummary> read_monte_carlo(const std::string& dir);
+
+struct ReportOptions {
+  viz::Colormap colormap = viz::Colormap::Viridis;
+  bool animation = true;
+  double animation_fps = 10.0;      ///< Hz: frames of the run shown per second of video (sampled)
+  int max_animation_frames = 1200;  ///< longer runs are sampled more sparsely
+  int max_key_frames = 12;
+  bool paraview = false;            ///< also write paraview/ (viz/paraview.hpp)
+};
+
+/// What write_report made, for the command line.
+struct ReportSummary {
+  std::vector<std::string> files;   ///< paths written
+  std::vector<std::string> notes;   ///< one line each: what could not be made and why (no ffmpeg, ...)
+  int pictures = 0;
+  int key_frames = 0;
+  int animation_frames = 0;
+};
+
+/// Draws `run` (and `mc`, when given) into `out_dir`. Needs an X display for
+/// VTK (a private Xvfb is started when there is none: viz/headless.hpp).
+/// Throws viz::DisplayError, std::runtime_error.
+ReportSummary write_report(const std::string& out_dir, const RecordedRun& run, const MonteCarloSummary* mc,
+                           const ReportOptions& opt);
+
+/// The timeline and the load curves of agent `agent`, as the report draws
+/// them (tests compare the report's pictures with these).
+viz::TimelineInput timeline_input(const RecordedRun& run, int agent);
+viz::LoadSeries load_input(const RecordedRun& run, int agent, const viz::TimelineInput& timeline);
+
+/// `ava export`: only the ParaView files, into `dir` (replaced when complete).
+int write_paraview_files(const std::string& dir, const RecordedRun& run);
+
+}  // namespace ava::reports

@@ -1,0 +1,450 @@
+// The report as a user makes it (`ava run --report`, `ava report`, `ava
+// export`), its pictures read back for what they must show, and report.html
+// opened in a real headless browser.
+#include <gtest/gtest.h>
+
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "analysis/log.hpp"
+#include "reports/report.hpp"
+#include "sim/loader.hpp"
+#include "tests/app/cli_process.hpp"
+#include "viz/charts.hpp"
+#include "viz/headless.hpp"
+#include "viz/heatmap.hpp"
+#include "viz/offscreen.hpp"
+#include "viz/scene_mesh.hpp"
+#include "viz/scene_pictures.hpp"
+#include "viz/scene_view.hpp"
+
+namespace fs = std::filesystem;
+using ava::testing::run_process;
+using ava::testing::slurp_file;
+
+namespace {
+
+const fs::path kSource = AVA_SOURCE_DIR;
+const fs::path kAva = fs::path(AVA_BINARY_DIR) / "app" / "ava";
+
+int colour_distance(const std::uint8_t* p, const ava::viz::Rgb& c) {
+  return std::abs(p[0] - c[0]) + std::abs(p[1] - c[1]) + std::abs(p[2] - c[2]);
+}
+
+/// Runs of pixels of exactly colour `c` along row `y` between columns x0..x1.
+int runs_of(const ava::viz::Image& img, int y, int x0, int x1, const ava::viz::Rgb& c) {
+  int runs = 0;
+  bool in = false;
+  for (int x = x0; x <= x1; ++x) {
+    const bool on = colour_distance(img.at(x, y), c) == 0;
+    if (on && !in) ++runs;
+    in = on;
+  }
+  return runs;
+}
+
+/// Lines of a CSV file (header excluded) whose first field is `agent`.
+int rows_of_agent(const fs::path& csv, const std::string& agent) {
+  std::istringstream in(slurp_file(csv));
+  std::string line;
+  std::getline(in, line);
+  int n = 0;
+  while (std::getline(in, line))
+    if (line.rfind(agent + ",", 0) == 0) ++n;
+  return n;
+}
+
+// One road crossing with its report, made once for the suite (it takes a few seconds).
+class Report : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new fs::path(fs::temp_directory_path() / ("ava_test_report_" + std::to_string(::getpid())));
+    fs::remove_all(*tmp_);
+    fs::create_directories(*tmp_ / ".io");
+    first_ = new ava::testing::ProcessResult(run_process(
+        kAva, {"run", "scenarios/road_crossing.yaml", "--out", (*tmp_ / "run").string(), "--quiet", "--report"},
+        kSource, *tmp_ / ".io", "suite"));
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(*tmp_, ec);
+    delete tmp_;
+    delete first_;
+  }
+  void SetUp() override { ASSERT_EQ(first_->status, 0) << first_->err; }
+  ava::testing::ProcessResult ava(const std::vector<std::string>& args) {
+    return run_process(kAva, args, kSource, *tmp_ / ".io", std::to_string(++n_));
+  }
+  static fs::path run_dir() { return *tmp_ / "run"; }
+  static fs::path tmp() { return *tmp_; }
+  static inline fs::path* tmp_ = nullptr;
+  static inline ava::testing::ProcessResult* first_ = nullptr;
+  int n_ = 0;
+};
+
+TEST_F(Report, IsOneSelfContainedFileWithTheVerdictFirst) {
+  const std::string html = slurp_file(run_dir() / "report.html");
+  const std::string summary = slurp_file(run_dir() / "summary.json");
+  ASSERT_FALSE(html.empty());
+  // Every picture is embedded: no image or video refers to another file.
+  EXPECT_EQ(html.find("src=\"report/"), std::string::npos);
+  EXPECT_EQ(std::regex_search(html, std::regex("<img src=\"(?!data:)")), false);
+  const std::regex img_tag("<img src=\"data:image/png;base64,");
+  const auto imgs = std::distance(std::sregex_iterator(html.begin(), html.end(), img_tag), std::sregex_iterator());
+  EXPECT_GE(imgs, 7);  // heatmaps (3), floor plan, timeline, load, key frames
+  // The verdict comes before the first picture, and agrees with summary.json.
+  const auto verdict = html.find("<h2>Critical events</h2>");
+  ASSERT_NE(verdict, std::string::npos);
+  EXPECT_LT(verdict, html.find("<img"));
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(summary, m, std::regex("\"critical_events_unattended\": (\\d+)")));
+  const int unattended = std::stoi(m[1]);
+  ASSERT_TRUE(std::regex_search(summary, m, std::regex("\"critical_events_total\": (\\d+)")));
+  const int total = std::stoi(m[1]);
+  EXPECT_NE(html.find(std::to_string(total) + " critical event onset(s), " + std::to_string(unattended) + " unattended"),
+            std::string::npos);
+  // The seed's caption lines on the key frames, the animation embedded.
+  EXPECT_NE(html.find("IntentionList: "), std::string::npos);
+  EXPECT_NE(html.find("Spontaneous Looking Active?: "), std::string::npos);
+  EXPECT_NE(html.find("<video controls muted src=\"data:video/webm;base64,"), std::string::npos);
+  // report.md for a terminal, its pictures in report/.
+  const std::string md = slurp_file(run_dir() / "report.md");
+  EXPECT_NE(md.find("## Critical events"), std::string::npos);
+  for (const char* f : {"heatmap_scene.png", "floor_plan.png", "timeline_stanley.png", "load_stanley.png", "animation.webm"}) {
+    EXPECT_TRUE(fs::exists(run_dir() / "report" / f)) << f;
+  }
+  EXPECT_NE(md.find("](report/heatmap_scene.png)"), std::string::npos);
+  // No temporary left behind.
+  for (const auto& e : fs::directory_iterator(run_dir()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST_F(Report, NoPictureIsBlankOrOneColour) {
+  int checked = 0;
+  for (const auto& e : fs::directory_iterator(run_dir() / "report")) {
+    if (e.path().extension() != ".png") continue;
+    const ava::viz::Image img = ava::viz::read_png_rgb(e.path().string());
+    std::map<std::uint32_t, int> counts;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        const auto* p = img.at(x, y);
+        ++counts[(p[0] << 16) | (p[1] << 8) | p[2]];
+      }
+    int top = 0;
+    for (const auto& [c, n] : counts) top = std::max(top, n);
+    EXPECT_GT(counts.size(), 50u) << e.path();
+    EXPECT_LT(top, 0.97 * img.width * img.height) << e.path();
+    ++checked;
+  }
+  EXPECT_GE(checked, 8);
+}
+
+// In-process: the same run recorded again, so the pictures' layouts are known.
+class ReportPictures : public Report {
+ protected:
+  static const ava::reports::RecordedRun& run() {
+    static ava::reports::RecordedRun r = ava::reports::record_run(
+        std::make_unique<ava::Scenario>(ava::load_scenario((kSource / "scenarios/road_crossing.yaml").string())), 1,
+        "osmesa-snapshot");
+    return r;
+  }
+};
+
+// The 3D heatmap against the heat it was drawn from: the report's picture
+// differs from the same scene drawn without heat exactly where the heat is,
+// most at the hottest spot, and the traffic light (the figure the road
+// crossing's monitoring is about) is visibly hot. (Seed 1 gives the passing
+// car and the flying ball longer single fixations than any one look at the
+// light; they carry their heat at their start poses.)
+TEST_F(ReportPictures, HeatmapIsHottestWhereTheHeatFieldPeaksAndShowsTheTrafficLight) {
+  const ava::viz::XDisplay d = ava::viz::XDisplay::acquire();
+  const ava::Scenario& sc = *run().scenario;
+  const auto meshes = ava::viz::build_scene_meshes(sc);
+  const auto heat = ava::viz::heat_field(sc, meshes, run().recorder->fixations(), -1);
+  const ava::viz::ViewCamera cam = ava::viz::key_frame_camera(sc, meshes);
+  const ava::viz::Image file = ava::viz::read_png_rgb((run_dir() / "report" / "heatmap_scene.png").string());
+  const ava::viz::Image cold =
+      ava::viz::heatmap_picture(d, sc, meshes, ava::viz::heat_field(sc, meshes, {}, -1), cam, 1600, 900,
+                                ava::viz::Colormap::Viridis, "Fixation density, all agents")
+          .image;
+  ASSERT_EQ(file.width, cold.width);
+  ASSERT_EQ(file.height, cold.height);
+  auto diff = [&](int x, int y) {
+    int best = 0;  // the largest change within 2 px (a spot's centre may fall between pixels)
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) {
+        const int u = std::clamp(x + dx, 0, file.width - 1), v = std::clamp(y + dy, 0, file.height - 1);
+        best = std::max(best, colour_distance(file.at(u, v), {cold.at(u, v)[0], cold.at(u, v)[1], cold.at(u, v)[2]}));
+      }
+    return best;
+  };
+  // The hottest vertex of the field, in the world at the start poses.
+  const auto poses = ava::viz::start_poses(sc);
+  double best_h = -1;
+  ava::Vec3 hottest = ava::Vec3::Zero();
+  for (std::size_t f = 0; f < heat.figures.size(); ++f) {
+    vtkDataArray* h = heat.figures[f]->GetPointData()->GetArray("heat");
+    for (vtkIdType i = 0; i < heat.figures[f]->GetNumberOfPoints(); ++i)
+      if (h->GetTuple1(i) > best_h) {
+        best_h = h->GetTuple1(i);
+        double p[3];
+        heat.figures[f]->GetPoint(i, p);
+        hottest = ava::viz::to_world(poses[f], ava::Vec3(p[0], p[1], p[2]));
+      }
+  }
+  ASSERT_NEAR(best_h, 1.0, 1e-6);
+  double hx, hy;
+  ASSERT_TRUE(ava::viz::project(cam, file.width, file.height, hottest, hx, hy));
+  ASSERT_TRUE(hx >= 0 && hx < file.width - 200 && hy >= 0 && hy < file.height) << "hottest spot out of the picture";
+  const int at_peak = diff(static_cast<int>(hx), static_cast<int>(hy));
+  // Heat changes pixels only where there is heat: the sky and a far corner of the ground are untouched.
+  EXPECT_EQ(diff(5, 60), 0);
+  EXPECT_EQ(diff(file.width / 2, file.height - 5), 0);
+  // And most at the peak: no changed pixel in the picture changes more than 15 % beyond the peak's change.
+  int most = 0;
+  for (int y = 0; y < file.height; ++y)
+    for (int x = 0; x < file.width - 200; ++x)  // the colour bar sits at the right
+      most = std::max(most, colour_distance(file.at(x, y), {cold.at(x, y)[0], cold.at(x, y)[1], cold.at(x, y)[2]}));
+  EXPECT_GT(at_peak, 0.85 * most) << "peak at " << hx << "," << hy;
+  // The traffic light's yellow lamp, fixated twice, is visibly hot.
+  const ava::Vec3 lamp = ava::viz::to_world(poses[*sc.find_figure("traffic_light")],
+                                            sc.sites[*sc.find_site("traffic_light.yellow")].local);
+  double lx, ly;
+  ASSERT_TRUE(ava::viz::project(cam, file.width, file.height, lamp, lx, ly));
+  EXPECT_GT(diff(static_cast<int>(lx), static_cast<int>(ly)), 60);
+}
+
+TEST_F(ReportPictures, TimelineHasABarForEveryGlanceAndTheEventsInTheirColours) {
+  const ava::viz::XDisplay d = ava::viz::XDisplay::acquire();
+  const auto in = ava::reports::timeline_input(run(), 0);
+  const auto pic = ava::viz::timeline_picture(d, in);
+  // The report's picture is this one.
+  const ava::viz::Image file = ava::viz::read_png_rgb((run_dir() / "report" / "timeline_stanley.png").string());
+  ASSERT_EQ(file.width, pic.image.width);
+  ASSERT_EQ(file.height, pic.image.height);
+  EXPECT_TRUE(file.rgb == pic.image.rgb);
+  // As many bars as the log has glances.
+  int bars = 0;
+  ASSERT_EQ(pic.lane_rows.size(), in.lanes.size());
+  for (std::size_t l = 0; l < in.lanes.size(); ++l) {
+    const int y = (pic.lane_rows[l].first + pic.lane_rows[l].second) / 2;
+    int lane = 0;
+    for (const auto& c : {ava::viz::kIntentionalColor, ava::viz::kExogenousColor, ava::viz::kSpontaneousColor})
+      lane += runs_of(file, y, pic.layout.x0, pic.layout.x1, c);
+    EXPECT_EQ(lane, static_cast<int>(in.lanes[l].glances.size())) << in.lanes[l].aoi;
+    bars += lane;
+  }
+  EXPECT_EQ(bars, rows_of_agent(run_dir() / "glances.csv", "stanley"));
+  EXPECT_GT(bars, 10);
+  // Each critical onset in the colour of its verdict, in the event band.
+  const int ey = (pic.event_row.first + pic.event_row.second) / 2;
+  for (const auto& e : in.events) {
+    const int x = static_cast<int>(std::lround(pic.layout.column(0.5 * (e.onset_s + e.end_s))));
+    const auto want = e.attended ? ava::viz::kAttendedColor : ava::viz::kUnattendedColor;
+    bool found = false;
+    for (int y = pic.event_row.first; y <= pic.event_row.second && !found; ++y)
+      found = colour_distance(file.at(x, y), want) == 0 || colour_distance(file.at(x, y), ava::viz::event_band_on_white(want)) == 0;
+    EXPECT_TRUE(found) << e.name << " at column " << x << ", row " << ey;
+  }
+  EXPECT_FALSE(in.events.empty());
+}
+
+TEST_F(ReportPictures, LoadCurvePeaksWhereTheLogPeaks) {
+  const ava::viz::XDisplay d = ava::viz::XDisplay::acquire();
+  const auto tl = ava::reports::timeline_input(run(), 0);
+  const auto in = ava::reports::load_input(run(), 0, tl);
+  const auto pic = ava::viz::load_picture(d, in);
+  const ava::viz::Image file = ava::viz::read_png_rgb((run_dir() / "report" / "load_stanley.png").string());
+  ASSERT_TRUE(file.rgb == pic.image.rgb);
+  // The log's peak: the first frame of the longest IntentionList in load.csv.
+  std::istringstream csv(slurp_file(run_dir() / "load.csv"));
+  std::string line;
+  std::getline(csv, line);
+  double peak_t = -1, peak = -1;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    if (f[2] != "stanley") continue;
+    if (std::stod(f[3]) > peak) peak = std::stod(f[3]), peak_t = std::stod(f[1]);
+  }
+  ASSERT_GT(peak, 0);
+  // The picture's: the highest pixel of the IntentionList colour in the plot area.
+  int best_y = 1 << 30, best_x = -1;
+  for (int y = pic.layout.y0; y <= pic.layout.y1; ++y)
+    for (int x = pic.layout.x0; x <= pic.layout.x1; ++x)
+      if (colour_distance(file.at(x, y), ava::viz::kIntentionalColor) < 30 && y < best_y) best_y = y, best_x = x;
+  ASSERT_GE(best_x, 0);
+  const double px_s = (pic.layout.xmax - pic.layout.xmin) / (pic.layout.x1 - pic.layout.x0);
+  EXPECT_NEAR(pic.layout.x_at(best_x), peak_t, 1.0 / 30 + 3 * px_s);
+  EXPECT_NEAR(pic.layout.row(peak), best_y, 3);
+}
+
+TEST_F(Report, OpensInAHeadlessBrowserWithEveryPictureLoaded) {
+  const fs::path chromium = "/usr/bin/chromium";
+  ASSERT_TRUE(fs::exists(chromium)) << "install the package chromium (scripts/setup.sh --test does)";
+  const fs::path profile = tmp() / "chromium-profile";
+  fs::create_directories(profile);
+  const auto r = run_process(chromium,
+                             {"--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                              "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                              "--user-data-dir=" + profile.string(), "--virtual-time-budget=10000", "--dump-dom",
+                              "file://" + (run_dir() / "report.html").string()},
+                             kSource, tmp() / ".io", "chromium");
+  ASSERT_EQ(r.status, 0) << r.err.substr(0, 2000);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("data-images-total=\"(\\d+)\""))) << r.out.substr(0, 500);
+  const int total = std::stoi(m[1]);
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("data-images-loaded=\"(\\d+)\"")));
+  const int loaded = std::stoi(m[1]);
+  EXPECT_GE(total, 7);
+  EXPECT_EQ(loaded, total);
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("data-videos-loaded=\"(\\d+)\""))) << "the animation did not load";
+  EXPECT_EQ(std::stoi(m[1]), 1);
+}
+
+TEST_F(Report, ReportOfTheRunFolderIsTheSameBytesAsRunReport) {
+  const fs::path again = tmp() / "again";
+  const auto r = ava({"report", run_dir().string(), "--out", again.string(), "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(slurp_file(again / "report.md") == slurp_file(run_dir() / "report.md"));
+  for (const auto& e : fs::directory_iterator(run_dir() / "report"))
+    EXPECT_TRUE(slurp_file(e.path()) == slurp_file(again / "report" / e.path().filename())) << e.path().filename();
+  // report.html differs only in the line that says where the run came from.
+  EXPECT_NE(slurp_file(again / "report.html").find("replayed from"), std::string::npos);
+}
+
+TEST_F(Report, RefusesAScenarioChangedSinceTheRunAndKeepsTheOldReport) {
+  const fs::path dir = tmp() / "changed";
+  fs::create_directories(dir);
+  fs::copy_file(kSource / "scenarios/road_crossing.yaml", dir / "scenario.yaml");
+  auto r = ava({"run", (dir / "scenario.yaml").string(), "--out", (dir / "run").string(), "--quiet", "--object-contrast",
+           "--report"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string before = slurp_file(dir / "run" / "report.html");
+  std::ofstream(dir / "scenario.yaml", std::ios::app) << "\n# edited\n";
+  r = ava({"report", (dir / "run").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("run.json: the scenario"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("has changed since the run"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_TRUE(slurp_file(dir / "run" / "report.html") == before);
+  // A run.json that is not one: file:line:column and what was expected.
+  std::ofstream(dir / "run" / "run.json", std::ios::trunc) << "{\n  \"program\": \"ava\",\n  \"seed\": 1\n}\n";
+  r = ava({"report", (dir / "run").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("run.json:1:1: expected a field \"scenario\""), std::string::npos) << r.err;
+  EXPECT_TRUE(slurp_file(dir / "run" / "report.html") == before);
+}
+
+TEST_F(Report, SaysWhichPackageToInstallWithoutXvfbAndWithoutFfmpeg) {
+  // No Xvfb on PATH and no display: one line naming the package, exit 2, nothing written.
+  const fs::path out = tmp() / "no_xvfb";
+  const char* old_path = std::getenv("PATH");
+  const std::string saved = old_path ? old_path : "";
+  ::setenv("PATH", "/nonexistent", 1);
+  auto r = ava({"report", run_dir().string(), "--out", out.string()});
+  ::setenv("PATH", saved.c_str(), 1);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("apt install xvfb"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+  // Xvfb but no ffmpeg: the report is made, without the video, and says why.
+  const fs::path bin = tmp() / "bin";
+  fs::create_directories(bin);
+  fs::create_symlink("/usr/bin/Xvfb", bin / "Xvfb");
+  const fs::path out2 = tmp() / "no_ffmpeg";
+  ::setenv("PATH", bin.string().c_str(), 1);
+  r = ava({"report", run_dir().string(), "--out", out2.string(), "--quiet"});
+  ::setenv("PATH", saved.c_str(), 1);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("apt install ffmpeg"), std::string::npos) << r.err;
+  const std::string html = slurp_file(out2 / "report.html");
+  EXPECT_NE(html.find("ffmpeg is not installed"), std::string::npos);
+  EXPECT_EQ(html.find("<video"), std::string::npos);
+}
+
+TEST_F(Report, ExportsTheRunForParaView) {
+  const auto r = ava({"export", run_dir().string(), "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const fs::path pv = run_dir() / "paraview";
+  auto read = [](const fs::path& p) {
+    auto rd = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+    rd->SetFileName(p.string().c_str());
+    rd->Update();
+    auto out = vtkSmartPointer<vtkPolyData>::New();
+    out->DeepCopy(rd->GetOutput());
+    return out;
+  };
+  const auto fix = read(pv / "fixations.vtp");
+  const auto rows = ava::analysis::read_fixations_csv((run_dir() / "fixations.csv").string());
+  ASSERT_EQ(fix->GetNumberOfPoints(), static_cast<vtkIdType>(rows.size()));
+  ASSERT_EQ(fix->GetNumberOfVerts(), static_cast<vtkIdType>(rows.size()));
+  for (const char* a : {"duration_ms", "t", "level"}) ASSERT_NE(fix->GetPointData()->GetArray(a), nullptr) << a;
+  ASSERT_NE(fix->GetPointData()->GetAbstractArray("aoi"), nullptr);
+  // The same fixations as the log, in its order, with its durations and places.
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    double p[3];
+    fix->GetPoint(static_cast<vtkIdType>(i), p);
+    EXPECT_NEAR(p[0], rows[i].x, 1e-3);
+    EXPECT_NEAR(p[1], rows[i].y, 1e-3);
+    EXPECT_NEAR(fix->GetPointData()->GetArray("duration_ms")->GetTuple1(static_cast<vtkIdType>(i)), rows[i].duration_ms, 0.2);
+    EXPECT_EQ(fix->GetPointData()->GetAbstractArray("aoi")->GetVariantValue(static_cast<vtkIdType>(i)).ToString(),
+              rows[i].target);
+  }
+  const auto scan = read(pv / "scanpath.vtp");
+  EXPECT_EQ(scan->GetNumberOfLines(), 1);  // one agent
+  const auto scene = read(pv / "scene.vtp");
+  EXPECT_GT(scene->GetNumberOfCells(), 100);
+  const auto heat = read(pv / "heat.vtp");
+  ASSERT_NE(heat->GetPointData()->GetArray("heat_percent"), nullptr);
+  double range[2];
+  heat->GetPointData()->GetArray("heat_percent")->GetRange(range);
+  EXPECT_NEAR(range[1], 100.0, 1e-3);
+  // The time series: every step listed in run.pvd is there, at 10 per second of run.
+  const std::string pvd = slurp_file(pv / "run.pvd");
+  int steps = 0;
+  const std::regex file_attr("file=\"([^\"]+)\"");
+  for (std::sregex_iterator it(pvd.begin(), pvd.end(), file_attr), end; it != end; ++it) {
+    EXPECT_TRUE(fs::exists(pv / (*it)[1].str())) << (*it)[1];
+    ++steps;
+  }
+  EXPECT_EQ(steps, 120);  // 12 s at 10 Hz
+}
+
+TEST_F(Report, MonteCarloReportShowsTheUnattendedProbabilities) {
+  const fs::path dir = tmp() / "mc";
+  const auto r = ava({"run", "scenarios/road_crossing.yaml", "--out", dir.string(), "--runs", "12", "--jobs", "2",
+                      "--object-contrast", "--quiet", "--report"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string html = slurp_file(dir / "report.html");
+  const std::string json = slurp_file(dir / "monte_carlo.json");
+  EXPECT_NE(html.find("<h3>Monte Carlo</h3>"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "report" / "mc_unattended.png"));
+  // Each event's probability as monte_carlo.json has it.
+  int events = 0;
+  const std::regex event_row("\\{\"event\": \"([a-z_]+)\", \"runs\": 12, \"unattended_runs\": (\\d+)");
+  for (std::sregex_iterator it(json.begin(), json.end(), event_row), end; it != end; ++it) {
+    char p[32];
+    std::snprintf(p, sizeof p, "%.3f", std::stoi((*it)[2]) / 12.0);
+    EXPECT_NE(html.find("<td>" + (*it)[1].str() + "</td><td class=\"n\">12</td><td class=\"n\">" + (*it)[2].str() +
+                        "</td><td class=\"n\">" + p + "</td>"),
+              std::string::npos)
+        << (*it)[1];
+    ++events;
+  }
+  EXPECT_GT(events, 0);
+}
+
+}  // namespace
