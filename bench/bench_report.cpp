@@ -1,0 +1,80 @@
+// The report (issue 5 section 6): the whole report of the road crossing,
+// animation included, in under 15 s and 1 GB; the report of a 1000-run Monte
+// Carlo in under 30 s. Each iteration is what a user waits for: the run (or
+// replay) recorded, every picture drawn, the video encoded, the files written.
+// Memory: the peak resident set of this process and, separately, of its
+// children (the private Xvfb and ffmpeg), in MB.
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "reports/monte_carlo.hpp"
+#include "reports/report.hpp"
+#include "sim/loader.hpp"
+#include "viz/osmesa_fov.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using namespace ava;
+
+const std::string kScenario = std::string(AVA_SOURCE_DIR) + "/scenarios/road_crossing.yaml";
+
+void memory_counters(benchmark::State& state) {
+  rusage self{}, children{};
+  getrusage(RUSAGE_SELF, &self);
+  getrusage(RUSAGE_CHILDREN, &children);
+  state.counters["peak_rss_MB"] = static_cast<double>(self.ru_maxrss) / 1024.0;
+  state.counters["children_peak_rss_MB"] = static_cast<double>(children.ru_maxrss) / 1024.0;
+}
+
+void BM_RoadCrossingReport(benchmark::State& state) {
+  const fs::path out = fs::temp_directory_path() / ("ava_bench_report_" + std::to_string(getpid()));
+  fs::create_directories(out);
+  for (auto _ : state) {
+    auto run = reports::record_run(std::make_unique<Scenario>(load_scenario(kScenario)), 1, "osmesa-snapshot");
+    const auto s = reports::write_report(out.string(), run, nullptr, {});
+    benchmark::DoNotOptimize(s.pictures);
+    state.counters["animation_frames"] = s.animation_frames;
+  }
+  memory_counters(state);
+  fs::remove_all(out);
+}
+BENCHMARK(BM_RoadCrossingReport)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+
+void BM_MonteCarloReport1000(benchmark::State& state) {
+  const fs::path out = fs::temp_directory_path() / ("ava_bench_mc_report_" + std::to_string(getpid()));
+  fs::create_directories(out);
+  {
+    // The 1000 runs themselves are not what is timed: `ava run --runs 1000` made them.
+    const Scenario sc = load_scenario(kScenario);
+    reports::MonteCarloOptions opt;
+    opt.runs = 1000;
+    opt.jobs = 2;
+    opt.make_fov = [](const Scenario& s) -> std::unique_ptr<FieldOfView> {
+      return std::make_unique<viz::OsmesaFieldOfView>(s, viz::SnapshotSink{});
+    };
+    std::vector<reports::MonteCarloBlock> blocks{{"", 1, reports::run_monte_carlo(sc, opt)}};
+    reports::write_files_atomically(out.string(), {{"monte_carlo.csv", reports::monte_carlo_csv(blocks)},
+                                                   {"monte_carlo.json", reports::monte_carlo_json(sc, blocks)}});
+  }
+  for (auto _ : state) {
+    const auto mc = reports::read_monte_carlo(out.string());
+    auto run = reports::record_run(std::make_unique<Scenario>(load_scenario(kScenario)), mc->blocks.front().first_seed,
+                                   "osmesa-snapshot");
+    const auto s = reports::write_report(out.string(), run, &*mc, {});
+    benchmark::DoNotOptimize(s.pictures);
+  }
+  memory_counters(state);
+  fs::remove_all(out);
+}
+BENCHMARK(BM_MonteCarloReport1000)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
