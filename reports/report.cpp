@@ -203,12 +203,22 @@ viz::LoadSeries load_input(const RecordedRun& run, int agent, const viz::Timelin
 
 namespace {
 
-std::vector<viz::PlanLabel> plan_labels(const Scenario& sc) {
+std::vector<viz::PlanLabel> plan_labels(const Scenario& sc, const std::vector<viz::TriMesh>& meshes) {
   std::vector<viz::PlanLabel> out;
   std::map<std::string, Vec3> at;
+  const auto g = viz::ground_extent(sc, meshes);
+  const double ground_w = g[1] - g[0], ground_h = g[3] - g[2];
   for (const Figure& f : sc.figures) {
     at[f.name] = f.position;
-    if (f.agent < 0) out.push_back({f.name, f.position});
+    if (f.agent >= 0) continue;  // the floor plan names agents at their paths
+    if (f.shape == Shape::Plane) {
+      // A floor-sized plane needs no label; a strip (a road) is named near its west end, off the crossing.
+      if (f.size.x() >= 0.8 * ground_w && f.size.y() >= 0.8 * ground_h) continue;
+      const double along = std::max(0.0, 0.5 * f.size.x() - std::min(0.25 * f.size.x(), 3.0));
+      out.push_back({f.name, viz::to_world({f.position, f.yaw_deg}, Vec3(-along, 0, 0))});
+      continue;
+    }
+    out.push_back({f.name, f.position});
   }
   for (const AoiGroup& g : sc.aois) {
     Vec3 c = Vec3::Zero();
@@ -222,6 +232,13 @@ std::vector<viz::PlanLabel> plan_labels(const Scenario& sc) {
     }
     if (n > 0) out.push_back({"[" + g.name + "]", c / n + Vec3(0, -0.6, 0)});
   }
+  // Labels closer than 1.2 m would print over each other: move the later ones south.
+  for (std::size_t i = 1; i < out.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if ((out[i].position - out[k].position).head<2>().norm() < 1.2) {
+        out[i].position.y() -= 1.2;
+        k = static_cast<std::size_t>(-1);  // check again against all earlier ones
+      }
   return out;
 }
 
@@ -407,7 +424,8 @@ ReportSummary write_report_files(const std::string& out_dir, const RecordedRun& 
     const auto pic = viz::heatmap_picture(
         display, sc, meshes, mine,
         viz::agent_start_camera(sc, a, sc.settings.snapshot.width, sc.settings.snapshot.height), 1600, 640,
-        opt.colormap, "Fixation density, seen from " + name + "'s start pose");
+        opt.colormap, "Fixation density, seen from " + name + "'s start pose",
+        sc.agents[static_cast<std::size_t>(a)].figure);
     save(pic.image, "heatmap_" + name + "_start.png", "Heatmap from " + name + "'s start pose",
          "The same density seen from the agent's eyes where it started, head and eyes straight ahead.");
     save(viz::agent_eye_heatmap(sc, meshes, snap, fixations, a, opt.colormap), "heatmap_" + name + "_eye.png",
@@ -416,7 +434,7 @@ ReportSummary write_report_files(const std::string& out_dir, const RecordedRun& 
          "tracking draws a heatmap over the stimulus.");
   }
   {
-    const auto pic = viz::floor_plan(display, sc, meshes, frames, fixations, plan_labels(sc), 1600, 1000);
+    const auto pic = viz::floor_plan(display, sc, meshes, frames, fixations, plan_labels(sc, meshes), 1600, 1000);
     save(pic.image, "floor_plan.png", "Floor plan",
          "Top-down: each agent's path, a gaze ray to every fixation coloured by level (blue intentional, orange "
          "exogenous, green spontaneous), the AOIs labelled.");

@@ -265,7 +265,7 @@ std::string join_caption(const std::vector<std::string>& lines) {
 
 ScenePicture heatmap_picture(const XDisplay& display, const Scenario& sc, const std::vector<TriMesh>& meshes,
                              const HeatField& heat, const ViewCamera& camera, int width, int height, Colormap map,
-                             const std::string& title) {
+                             const std::string& title, int hide_figure) {
   if (heat.figures.size() != sc.figures.size() || !heat.ground)
     throw std::invalid_argument("heatmap_picture: the heat field is not this scenario's");
   (void)meshes;  // the heat field carries the refined meshes
@@ -309,7 +309,8 @@ ScenePicture heatmap_picture(const XDisplay& display, const Scenario& sc, const 
   };
   const std::vector<FigurePose> poses = start_poses(sc);
   coloured_actor(heat.ground, sc.settings.ground, FigurePose{}, true);
-  for (std::size_t f = 0; f < sc.figures.size(); ++f) coloured_actor(heat.figures[f], sc.figures[f].color, poses[f], false);
+  for (std::size_t f = 0; f < sc.figures.size(); ++f)
+    if (static_cast<int>(f) != hide_figure) coloured_actor(heat.figures[f], sc.figures[f].color, poses[f], false);
 
   // The colour bar, right: the strip with its labels (VTK's scalar bar), the
   // title written upwards beside it (as matplotlib's colorbar label), on a pale panel.

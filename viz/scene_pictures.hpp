@@ -46,7 +46,8 @@ struct ScenePicture {
 /// peak)" at the right, and `title` (if any) at the top left.
 ScenePicture heatmap_picture(const XDisplay& display, const Scenario& sc, const std::vector<TriMesh>& meshes,
                              const HeatField& heat, const ViewCamera& camera, int width = 1600, int height = 900,
-                             Colormap map = Colormap::Viridis, const std::string& title = "");
+                             Colormap map = Colormap::Viridis, const std::string& title = "",
+                             int hide_figure = -1 /* not drawn: the agent's own body when seen from its eyes */);
 
 /// Width of the colour-bar margin agent_eye_heatmap() adds at the right, pixels.
 inline constexpr int kEyeHeatmapBarMargin = 96;

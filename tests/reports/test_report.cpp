@@ -144,6 +144,11 @@ TEST_F(Report, NoPictureIsBlankOrOneColour) {
     for (const auto& [c, n] : counts) top = std::max(top, n);
     EXPECT_GT(counts.size(), 50u) << e.path();
     EXPECT_LT(top, 0.97 * img.width * img.height) << e.path();
+    // A scene picture shows a scene: no colour (a wall seen from inside, the sky alone) fills most of it.
+    const std::string name = e.path().filename().string();
+    if (name.rfind("heatmap_", 0) == 0 || name.rfind("key_frame_", 0) == 0) {
+      EXPECT_LT(top, 0.6 * img.width * img.height) << e.path();
+    }
     ++checked;
   }
   EXPECT_GE(checked, 8);
