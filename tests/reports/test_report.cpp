@@ -452,4 +452,56 @@ TEST_F(Report, MonteCarloReportShowsTheUnattendedProbabilities) {
   EXPECT_GT(events, 0);
 }
 
+// Seed 10 of the road crossing: the car comes close while Stanley looks at the
+// road's right side and the table, and car_close goes unattended.
+TEST_F(Report, AnUnattendedEventIsTheVerdictAndIsDrawnRed) {
+  const fs::path dir = tmp() / "seed10";
+  const auto r = ava({"run", "scenarios/road_crossing.yaml", "--out", dir.string(), "--seed", "10", "--quiet", "--report"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_NE(slurp_file(dir / "critical_events.csv").find("car_close,stanley,1.4667,1.0000,unattended"), std::string::npos);
+  const std::string html = slurp_file(dir / "report.html");
+  EXPECT_NE(html.find("<p class=\"verdict bad\">1 critical event onset(s), 1 unattended; 0 collision(s).</p>"),
+            std::string::npos);
+  EXPECT_NE(html.find("<td class=\"bad\">UNATTENDED</td>"), std::string::npos);
+  EXPECT_NE(slurp_file(dir / "report.md").find("**FAIL: 1 critical event onset(s), 1 unattended"), std::string::npos);
+  // The timeline in the report: the event's span from onset to deadline in the unattended colour.
+  const auto run = ava::reports::record_run(
+      std::make_unique<ava::Scenario>(ava::load_scenario((kSource / "scenarios/road_crossing.yaml").string())), 10,
+      "osmesa-snapshot");
+  const ava::viz::XDisplay d = ava::viz::XDisplay::acquire();
+  const auto in = ava::reports::timeline_input(run, 0);
+  ASSERT_EQ(in.events.size(), 1u);
+  ASSERT_FALSE(in.events[0].attended);
+  const auto pic = ava::viz::timeline_picture(d, in);
+  const ava::viz::Image file = ava::viz::read_png_rgb((dir / "report" / "timeline_stanley.png").string());
+  ASSERT_TRUE(file.rgb == pic.image.rgb);
+  auto red_in_band = [&](double t) {
+    const int x = static_cast<int>(std::lround(pic.layout.column(t)));
+    for (int y = pic.event_row.first; y <= pic.event_row.second; ++y)
+      if (colour_distance(file.at(x, y), ava::viz::kUnattendedColor) == 0) return true;
+    return false;
+  };
+  EXPECT_TRUE(red_in_band(1.4667 + 0.1));
+  EXPECT_TRUE(red_in_band(2.4667 - 0.1));
+  EXPECT_FALSE(red_in_band(1.4667 - 0.2));  // before the onset
+  EXPECT_FALSE(red_in_band(2.4667 + 0.2));  // after the deadline
+  // Nowhere above the legend is anything drawn as attended.
+  for (int y = std::min(pic.event_row.first, pic.lane_rows.front().first); y <= pic.lane_rows.back().second; ++y)
+    for (int x = 0; x < file.width; ++x) ASSERT_NE(colour_distance(file.at(x, y), ava::viz::kAttendedColor), 0);
+}
+
+TEST_F(Report, SweepReportDrawsTheProbabilityAgainstTheSweptValue) {
+  const fs::path dir = tmp() / "sweep";
+  const auto r = ava({"run", "scenarios/road_crossing.yaml", "--out", dir.string(), "--runs", "4", "--set",
+                      "agents.stanley.distractibility=0.1,0.9", "--object-contrast", "--quiet", "--report"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "report" / "mc_sweep.png"));
+  const std::string html = slurp_file(dir / "report.html");
+  EXPECT_NE(html.find("<td>agents.stanley.distractibility=0.1</td><td>car_close</td><td class=\"n\">4</td>"),
+            std::string::npos);
+  EXPECT_NE(html.find("<td>agents.stanley.distractibility=0.9</td><td>car_close</td><td class=\"n\">4</td>"),
+            std::string::npos);
+  EXPECT_NE(html.find("the first seed of the Monte Carlo in"), std::string::npos);
+}
+
 }  // namespace
