@@ -219,7 +219,12 @@ int report_dir(const std::string& dir, const std::string& out, const ReportArgs&
         std::cout << out << ": scene.vtp, heat.vtp, fixations.vtp, scanpath.vtp, run.pvd (" << steps << " time steps)\n";
       return kExitOk;
     }
-    return write_report_of(out, run, mc ? &*mc : nullptr, ra);
+    std::error_code ec;
+    const bool created = !fs::exists(out, ec);
+    fs::create_directories(out, ec);
+    const int rc = write_report_of(out, run, mc ? &*mc : nullptr, ra);
+    if (rc != kExitOk && created) fs::remove_all(out, ec);
+    return rc;
   } catch (const ava::reports::ReportError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
@@ -275,10 +280,9 @@ int cmd_report(const std::vector<std::string>& args, bool paraview_only) {
     return kExitBadInput;
   }
   std::string target = out.value_or(paraview_only ? (fs::path(*dir) / "paraview").string() : *dir);
-  if (!paraview_only) {
-    if (fs::exists(target, ec) && !fs::is_directory(target, ec)) return usage_error("--out " + target + " is not a folder");
-    fs::create_directories(target, ec);
-  }
+  if (!paraview_only && fs::exists(target, ec) && !fs::is_directory(target, ec))
+    return usage_error("--out " + target + " is not a folder");
+  // The folder is made only for the report itself: a replay that fails leaves nothing behind.
   return report_dir(*dir, target, ra, paraview_only);
 }
 

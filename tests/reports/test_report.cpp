@@ -364,7 +364,7 @@ TEST_F(Report, SaysWhichPackageToInstallWithoutXvfbAndWithoutFfmpeg) {
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("apt install xvfb"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_FALSE(fs::exists(out / "report.html"));
+  EXPECT_FALSE(fs::exists(out));  // not even the folder
   // Xvfb but no ffmpeg: the report is made, without the video, and says why.
   const fs::path bin = tmp() / "bin";
   fs::create_directories(bin);
