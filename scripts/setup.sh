@@ -2,7 +2,7 @@
 # One-step set-up on a fresh Debian bookworm machine: installs the missing
 # packages (apt), configures and builds AVA, then either runs the default
 # scenario into out/ or, with --test, runs the whole test suite.
-#   scripts/setup.sh           build, then: ava run scenarios/road_crossing.yaml --out out/road_crossing
+#   scripts/setup.sh           build, then: ava run scenarios/road_crossing.yaml --out out/road_crossing --report
 #   scripts/setup.sh --test    build, then: ctest (every test)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -43,6 +43,6 @@ if [ "$mode" = test ]; then
   # No display in tests: everything must run headless.
   env -u DISPLAY ctest --test-dir build --output-on-failure -j "$jobs"
 else
-  ./build/app/ava run scenarios/road_crossing.yaml --out out/road_crossing
-  echo "setup: wrote the logs and statistics of the road crossing into out/road_crossing/"
+  ./build/app/ava run scenarios/road_crossing.yaml --out out/road_crossing --report
+  echo "setup: wrote the logs, statistics and report of the road crossing into out/road_crossing/ (open report.html)"
 fi
