@@ -4,18 +4,10 @@
 
 #include "sim/headeye.hpp"
 #include "sim/output.hpp"
+#include "sim/world.hpp"
 
 namespace ava::reports {
 namespace {
-
-Vec3 entry_point(const SimState& st, const GazeEntry& e) {
-  switch (e.kind) {
-    case TargetKind::Site: return st.site_world[static_cast<std::size_t>(e.index)];
-    case TargetKind::Figure: return st.figures[static_cast<std::size_t>(e.index)].centre;
-    case TargetKind::Point: return e.point;
-  }
-  return e.point;
-}
 
 std::string list_text(const Scenario& sc, const FrameLog& log, int begin, int count) {
   std::string l;
@@ -48,7 +40,7 @@ void RunRecorder::on_frame(const SimState& st, const FrameLog& log) {
       v.gaze_dir = cyclopean_gaze(as.body, as.he);
       v.has_target = af.has_target;
       if (af.has_target) {
-        v.gaze_point = as.he.has_aim ? as.he.aim : entry_point(st, af.target);
+        v.gaze_point = as.he.has_aim ? as.he.aim : entry_point(sc_, st, af.target);
         v.target = target_name(sc_, af.target, af.landed, af.target.point);
         v.level = af.target.level;
       }
