@@ -97,6 +97,8 @@ Expectation parse_one(const std::string& path, const std::string& name, const YA
 
 bool exact_equal(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b)); }
 
+}  // namespace
+
 std::string xml_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
@@ -113,8 +115,6 @@ std::string xml_escape(const std::string& s) {
   }
   return o;
 }
-
-}  // namespace
 
 std::string format_number(double v) {
   if (std::isnan(v)) return "none";

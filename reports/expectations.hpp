@@ -68,6 +68,9 @@ std::string format_number(double v);
 
 /// The JUnit XML document for `results`, one testcase per expectation.
 std::string junit_xml(const std::string& suite, const std::vector<CheckResult>& results);
+/// `s` as XML/HTML text or attribute value: & < > " ' escaped, control
+/// characters but tab and newlines replaced by '?' (JUnit XML, report.html).
+std::string xml_escape(const std::string& s);
 /// Writes `text` to `path` under a temporary name, then renames. Throws std::runtime_error.
 void write_file_atomically(const std::string& path, const std::string& text);
 

@@ -14,6 +14,7 @@
 #include "analysis/glances.hpp"
 #include "sim/loader.hpp"
 #include "sim/run.hpp"
+#include "reports/expectations.hpp"
 #include "reports/sweep.hpp"
 #include "viz/charts.hpp"
 #include "viz/headless.hpp"
@@ -49,20 +50,6 @@ std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
-}
-
-std::string html_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
 }
 
 std::string md_escape(const std::string& s) {
@@ -547,7 +534,7 @@ ReportSummary write_report_files(const std::string& out_dir, const RecordedRun& 
 
   std::string h;
   h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>AVA report: " +
-       html_escape(sc.path) + "</title>\n<style>\n"
+       xml_escape(sc.path) + "</title>\n<style>\n"
        "body{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222;line-height:1.4}\n"
        "table{border-collapse:collapse;margin:0.5em 0 1.5em}td,th{border:1px solid #bbb;padding:3px 8px;text-align:left}\n"
        "th{background:#eee}td.n{text-align:right}.bad{color:#b00;font-weight:bold}.ok{color:#070;font-weight:bold}\n"
@@ -555,7 +542,7 @@ ReportSummary write_report_files(const std::string& out_dir, const RecordedRun& 
        ".keys{display:grid;grid-template-columns:1fr 1fr;gap:12px}.verdict{font-size:120%;padding:0.5em 1em;border-radius:4px}\n"
        ".verdict.bad{background:#fde8e8}.verdict.ok{background:#e8f6e8}\n</style>\n</head>\n<body>\n";
   h += "<h1>AVA report</h1>\n<table>\n";
-  auto meta = [&](const std::string& k, const std::string& v) { h += "<tr><th>" + k + "</th><td>" + html_escape(v) + "</td></tr>\n"; };
+  auto meta = [&](const std::string& k, const std::string& v) { h += "<tr><th>" + k + "</th><td>" + xml_escape(v) + "</td></tr>\n"; };
   meta("scenario", sc.path);
   meta("sha256", sc.sha256);
   meta("seed", std::to_string(run.seed));
@@ -571,19 +558,19 @@ ReportSummary write_report_files(const std::string& out_dir, const RecordedRun& 
 
   // Verdict first: what was missed.
   h += "<h2>Critical events</h2>\n<p class=\"verdict " + std::string(bad ? "bad" : "ok") + "\">" +
-       html_escape(verdict_line) + "</p>\n";
+       xml_escape(verdict_line) + "</p>\n";
   if (mc) {
     h += "<h3>Monte Carlo</h3>\n<table>\n<tr>" + std::string(mc->sweep() ? "<th>set</th>" : "") +
          "<th>event</th><th>runs</th><th>unattended</th><th>P(unattended)</th><th>Wilson 95 %</th></tr>\n";
     for (const auto& b : mc->blocks)
       for (const auto& e : b.events)
-        h += "<tr>" + (mc->sweep() ? "<td>" + html_escape(b.set) + "</td>" : std::string()) + "<td>" +
-             html_escape(e.event) + "</td><td class=\"n\">" + std::to_string(e.unattended.trials) +
+        h += "<tr>" + (mc->sweep() ? "<td>" + xml_escape(b.set) + "</td>" : std::string()) + "<td>" +
+             xml_escape(e.event) + "</td><td class=\"n\">" + std::to_string(e.unattended.trials) +
              "</td><td class=\"n\">" + std::to_string(e.unattended.successes) + "</td><td class=\"n\">" +
              fmt("%.3f", e.unattended.p) + "</td><td>" + fmt("%.3f", e.unattended.low) + " to " +
              fmt("%.3f", e.unattended.high) + "</td></tr>\n";
     h += "</table>\n<p>Over " + std::to_string(mc->blocks.front().runs) + " runs per block from seed " +
-         std::to_string(mc->blocks.front().first_seed) + " (" + html_escape(mc->path) +
+         std::to_string(mc->blocks.front().first_seed) + " (" + xml_escape(mc->path) +
          "). The pictures below show one of them: the run with the first seed.</p>\n";
   }
   if (!crit.empty() || !coll.empty()) {
@@ -592,41 +579,41 @@ ReportSummary write_report_files(const std::string& out_dir, const RecordedRun& 
     for (const auto& o : crit) {
       std::string instead;
       for (const auto& s : o.looked_at_instead) instead += (instead.empty() ? "" : ", ") + s;
-      h += "<tr><td>" + html_escape(o.name) + "</td><td>" + html_escape(o.agent) + "</td><td class=\"n\">" +
+      h += "<tr><td>" + xml_escape(o.name) + "</td><td>" + xml_escape(o.agent) + "</td><td class=\"n\">" +
            fmt("%.2f", o.onset_s) + "</td><td class=\"n\">" + fmt("%.2f", o.deadline_s) + "</td><td class=\"" +
            (o.attended ? "ok\">attended" : "bad\">UNATTENDED") + "</td><td class=\"n\">" +
-           (o.latency_ms ? fmt("%.0f", *o.latency_ms) : "-") + "</td><td>" + html_escape(instead) + "</td></tr>\n";
+           (o.latency_ms ? fmt("%.0f", *o.latency_ms) : "-") + "</td><td>" + xml_escape(instead) + "</td></tr>\n";
     }
     for (const auto& c : coll)
-      h += "<tr><td>collision with " + html_escape(c.figure) + "</td><td>" + html_escape(c.agent) +
+      h += "<tr><td>collision with " + xml_escape(c.figure) + "</td><td>" + xml_escape(c.agent) +
            "</td><td class=\"n\">" + fmt("%.2f", c.time_s) + "</td><td></td><td class=\"bad\">FAILURE</td><td></td><td></td></tr>\n";
     h += "</table>\n";
   }
   for (const auto& d : stats.driving())
-    h += "<p>NHTSA visual-manual guideline (road ahead: " + html_escape(d.road) + "): longest off-road glance " +
+    h += "<p>NHTSA visual-manual guideline (road ahead: " + xml_escape(d.road) + "): longest off-road glance " +
          fmt("%.2f s", d.longest_off_road_glance_s) + ", eyes off road " + fmt("%.2f s", d.total_eyes_off_road_s) +
          " in all: <span class=\"" + (d.pass() ? "ok\">pass" : "bad\">FAIL") + "</span>.</p>\n";
 
   auto embed = [&](const std::string& file, const std::string& alt) {
-    return "<img src=\"data:image/png;base64," + base64(read_file(tmp / file)) + "\" alt=\"" + html_escape(alt) + "\">";
+    return "<img src=\"data:image/png;base64," + base64(read_file(tmp / file)) + "\" alt=\"" + xml_escape(alt) + "\">";
   };
   h += "<h2>Where the attention went</h2>\n";
   for (const Picture& p : pictures) {
     if (p.file.rfind("mc_", 0) == 0) continue;
-    h += "<figure>\n<h3>" + html_escape(p.title) + "</h3>\n" + embed(p.file, p.title) + "\n<figcaption>" +
-         html_escape(p.caption) + "</figcaption>\n</figure>\n";
+    h += "<figure>\n<h3>" + xml_escape(p.title) + "</h3>\n" + embed(p.file, p.title) + "\n<figcaption>" +
+         xml_escape(p.caption) + "</figcaption>\n</figure>\n";
   }
   if (!keys.empty()) {
     h += "<h2>Key frames</h2>\n<p>At each critical onset and where the gaze of " +
-         html_escape(sc.agents.front().name) +
+         xml_escape(sc.agents.front().name) +
          " changed target: the scene with the line of sight (magenta), the agent's view inset top right, and the "
          "lists as the seed's Figs. 4.8-4.15 show them.</p>\n<div class=\"keys\">\n";
     for (const auto& k : keys) {
       const auto& a = k.f->agents.front();
       h += "<figure>" + embed(k.file, "frame " + std::to_string(k.f->frame)) + "<figcaption>" +
-           fmt("t = %.2f s", k.f->time_s) + ", frame " + std::to_string(k.f->frame) + ": " + html_escape(k.why) +
-           "<br>IntentionList: " + html_escape(a.intention_list.empty() ? "(empty)" : a.intention_list) +
-           "<br>PList: " + html_escape(a.plist.empty() ? "(empty)" : a.plist) +
+           fmt("t = %.2f s", k.f->time_s) + ", frame " + std::to_string(k.f->frame) + ": " + xml_escape(k.why) +
+           "<br>IntentionList: " + xml_escape(a.intention_list.empty() ? "(empty)" : a.intention_list) +
+           "<br>PList: " + xml_escape(a.plist.empty() ? "(empty)" : a.plist) +
            "<br>Spontaneous Looking Active?: " + (a.spontaneous ? "yes" : "no") + "</figcaption></figure>\n";
     }
     h += "</div>\n";
@@ -637,14 +624,14 @@ ReportSummary write_report_files(const std::string& out_dir, const RecordedRun& 
          "\"></video>\n<p>" + std::to_string(summary.animation_frames) +
          " frames of the whole run with the line of sight, the lists and the agent's view.</p>\n";
   } else {
-    for (const auto& n : summary.notes) h += "<p>" + html_escape(n) + "</p>\n";
+    for (const auto& n : summary.notes) h += "<p>" + xml_escape(n) + "</p>\n";
   }
   if (mc) {
     h += "<h2>Monte Carlo</h2>\n";
     for (const Picture& p : pictures)
       if (p.file.rfind("mc_", 0) == 0)
-        h += "<figure>\n<h3>" + html_escape(p.title) + "</h3>\n" + embed(p.file, p.title) + "\n<figcaption>" +
-             html_escape(p.caption) + "</figcaption>\n</figure>\n";
+        h += "<figure>\n<h3>" + xml_escape(p.title) + "</h3>\n" + embed(p.file, p.title) + "\n<figcaption>" +
+             xml_escape(p.caption) + "</figcaption>\n</figure>\n";
   }
   // AOI metrics: the AOIs that were looked at.
   h += "<h2>Areas of interest</h2>\n<table>\n<tr><th>agent</th><th>AOI</th><th>glances</th><th>mean glance (ms)</th>"
@@ -653,7 +640,7 @@ ReportSummary write_report_files(const std::string& out_dir, const RecordedRun& 
   auto n0 = [](double v) { return std::isnan(v) ? std::string("-") : fmt("%.0f", v); };
   for (const auto& m : stats.aoi_metrics()) {
     if (m.number_of_glances == 0) continue;
-    h += "<tr><td>" + html_escape(m.agent) + "</td><td>" + html_escape(m.aoi) + "</td><td class=\"n\">" +
+    h += "<tr><td>" + xml_escape(m.agent) + "</td><td>" + xml_escape(m.aoi) + "</td><td class=\"n\">" +
          std::to_string(m.number_of_glances) + "</td><td class=\"n\">" + n0(m.glance_duration_mean_ms) +
          "</td><td class=\"n\">" + n0(m.glance_duration_max_ms) + "</td><td class=\"n\">" +
          n0(m.total_glance_time_ms) + "</td><td class=\"n\">" + n0(m.dwell_time_total_ms) + "</td><td class=\"n\">" +
