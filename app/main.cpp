@@ -360,10 +360,9 @@ int cmd_run(const std::vector<std::string>& args) {
     ReportArgs ra;
     ra.quiet = quiet;
     ra.object_contrast = object_contrast;
-    int rr = kExitOk;
-    if (want_report) rr = report_dir(*out, *out, ra, false);
-    if (rr == kExitOk && want_paraview) rr = report_dir(*out, (fs::path(*out) / "paraview").string(), ra, true);
-    return rr;
+    ra.opt.paraview = want_paraview;  // one replay draws the report and writes paraview/
+    return want_report ? report_dir(*out, *out, ra, false)
+                       : report_dir(*out, (fs::path(*out) / "paraview").string(), ra, true);
   }
   if (snapshots && object_contrast) return usage_error("--snapshots needs the rendered snapshot, not --object-contrast");
   if (!out) return usage_error("run needs --out DIR");
@@ -448,11 +447,10 @@ int cmd_run(const std::vector<std::string>& args) {
       fov.reset();  // the report makes its own OSMesa contexts
       ReportArgs ra;
       ra.quiet = quiet;
-      if (want_paraview) {
-        const int steps = ava::reports::write_paraview_files((fs::path(*out) / "paraview").string(), run);
-        if (!quiet) std::cout << *out << "/paraview: " << steps << " time steps\n";
-      }
+      ra.opt.paraview = want_paraview;  // the report writes paraview/ from the meshes and heat it made
       if (want_report) return write_report_of(*out, run, nullptr, ra);
+      const int steps = ava::reports::write_paraview_files((fs::path(*out) / "paraview").string(), run);
+      if (!quiet) std::cout << *out << "/paraview: " << steps << " time steps\n";
     }
   } catch (const std::exception& e) {
     std::cerr << "ava: run failed: " << e.what() << "\n";
