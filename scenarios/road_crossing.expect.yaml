@@ -16,9 +16,12 @@ expect:
   aoi.stanley.table.number_of_glances: {min: 1}
   critical_events.total: 1
   critical_events.unattended: 0
-  critical_events.car_close.latency_ms: [0, 500]
+  # Fixation timing is a distribution now (issue 10): at seed 1 the car is first fixated
+  # 666 ms after its onset, within the 1 s deadline.
+  critical_events.car_close.latency_ms: [0, 1000]
   collisions.total: 0
   load.stanley.mean_demanded_rate_hz: [0.507, 0.760]    # 0.634 +- 20 %
   load.stanley.peak_lists: {max: 6}
-  monitor.stanley.traffic_light.yellow.max_interval_s: {max: 4.5}
+  # Sample to sample (issue 10): 4.76 s at seed 1, the threshold 3 s plus the walk's glances.
+  monitor.stanley.traffic_light.yellow.max_interval_s: {max: 5.5}
   shares.stanley.level.spontaneous: [0.25, 0.6]

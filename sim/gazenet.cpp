@@ -48,17 +48,35 @@ bool tracking(const Scenario& sc, const SimState& st, int agent) {
   return in_field(sc.agents[agent], cyclopean_gaze(a.body, a.he), figure_centre(sc, st, a.current.index) - eye);
 }
 
-/// How long a fixation holds before GazeNet may redirect the gaze.
-double hold_time(const Scenario& sc, const AgentState& a) {
-  const ModelParameters& p = sc.settings.model;
-  switch (a.current.level) {
-    case Level::Intentional: return p.min_fixation_s;
-    case Level::Exogenous: return a.current.kind == TargetKind::Figure ? p.min_pursuit_s : p.min_fixation_s;
+/// Mean of the random-walk timer of a fixation on `e`: processing difficulty slows it
+/// (CRISP, Nuthmann et al. 2010). Search is the least difficult (Rayner 1998: search
+/// fixations ~275 ms, scene viewing ~330 ms).
+double timer_mean_s(const ModelParameters& p, const GazeEntry& e) {
+  switch (e.level) {
+    case Level::Intentional:
+      return e.source == Source::SearchNet ? p.timer_mean_s : p.timer_mean_s * (1.0 + p.task_difficulty);
+    case Level::Exogenous:
     case Level::Spontaneous:
-      // Spontaneous looking "can be interrupted by any other type of behavior" (seed 4.2).
-      return (a.intention.empty() && a.plist.empty()) ? p.spontaneous_dwell_s : p.min_fixation_s;
+      return p.timer_mean_s * (1.0 + p.inspection_difficulty);
   }
-  return p.min_fixation_s;
+  return p.timer_mean_s;
+}
+
+/// CRISP's timer: a walk through timer_states states, each left after an exponential
+/// time, so its duration is Gamma(N, mean / N); N = 0 is a fixed timer.
+double draw_timer(const ModelParameters& p, Rng& rng, double mean) {
+  if (p.timer_states <= 0) return mean;
+  double sum = 0.0;
+  for (int i = 0; i < p.timer_states; ++i) sum -= std::log(1.0 - rng.uniform());
+  return mean * sum / p.timer_states;
+}
+
+/// How long the fixation on the current target holds before GazeNet decides again:
+/// its timer, or for a pursued figure min_pursuit_s.
+double hold_time(const Scenario& sc, AgentState& a) {
+  const ModelParameters& p = sc.settings.model;
+  if (a.current.level == Level::Exogenous && a.current.kind == TargetKind::Figure) return p.min_pursuit_s;
+  return draw_timer(p, a.rng, timer_mean_s(p, a.current));
 }
 
 bool inhibited(const Scenario& sc, const SimState& st, const AgentState& a, const Vec3& eye, const Vec3& point) {
@@ -135,6 +153,22 @@ void drop_unreachable(const Scenario& sc, SimState& st, int agent, GazeList& lis
 
 enum class Choice { Stay, Shift };
 
+/// Which IntentionList entry goes first: the head, or when the head is a monitored
+/// site, the due site with the best SEEV score (value x overdue - effort, Wickens
+/// et al. 2003); other entries keep their order.
+std::size_t seev_pick(const Scenario& sc, const SimState& st, const AgentState& a) {
+  const Vec3 eye = cyclopean_eye(a.body, a.he);
+  const Vec3 gaze = cyclopean_gaze(a.body, a.he);
+  double best = 0.0;
+  if (!seev_score(sc, st, a.intention.head(), eye, gaze, best)) return 0;
+  std::size_t pick = 0;
+  for (std::size_t i = 1; i < a.intention.size(); ++i) {
+    double s = 0.0;
+    if (seev_score(sc, st, a.intention[i], eye, gaze, s) && s > best + 1e-12) best = s, pick = i;
+  }
+  return pick;
+}
+
 /// Seed Fig. 4.3, one decision.
 Choice decide(const Scenario& sc, SimState& st, int agent, GazeEntry& out, bool& from_list) {
   AgentState& a = st.agents[agent];
@@ -144,7 +178,7 @@ Choice decide(const Scenario& sc, SimState& st, int agent, GazeEntry& out, bool&
   const bool plist_busy = !a.plist.empty() || pursuing;
   from_list = true;
   if (!a.intention.empty()) {
-    GazeEntry obj = a.intention.remove_head();
+    GazeEntry obj = a.intention.remove_at(seev_pick(sc, st, a));
     if (plist_busy && a.rng.bernoulli(sc.agents[agent].distractibility)) {
       // Distracted: the PList head wins; the intention is dropped and its net
       // posts it again while its need lasts.
@@ -168,8 +202,8 @@ Choice decide(const Scenario& sc, SimState& st, int agent, GazeEntry& out, bool&
   return Choice::Shift;
 }
 
-/// A latency for a shift toward `e`: LATER (Carpenter and Williams 1995), the rate
-/// 1/latency normal about 1/mean, clamped to [min_latency_s, 3 mean].
+/// A program for a shift: LATER (Carpenter and Williams 1995), the rate 1/latency
+/// normal about 1/mean, clamped to [min_latency_s, 3 mean].
 double draw_latency(const ModelParameters& p, Rng& rng, double mean) {
   double lat = mean;
   if (p.latency_cv > 0.0) {
@@ -179,7 +213,9 @@ double draw_latency(const ModelParameters& p, Rng& rng, double mean) {
   return std::clamp(lat, p.min_latency_s, 3.0 * mean);
 }
 
-void begin_programming(const Scenario& sc, SimState& st, int agent, const GazeEntry& e, bool from_list) {
+/// A saccade program toward `e` that began at t0 (at most a frame ago): it ends, and
+/// the saccade starts, one drawn program later.
+void begin_programming(const Scenario& sc, SimState& st, int agent, const GazeEntry& e, bool from_list, double t0) {
   AgentState& a = st.agents[agent];
   double inflation = 0.0;
   const double mean = mean_latency_s(sc, st, agent, e, &inflation);
@@ -189,7 +225,7 @@ void begin_programming(const Scenario& sc, SimState& st, int agent, const GazeEn
   a.pending_from_list = from_list;
   a.catch_up = false;
   a.phase = GazePhase::Programming;
-  a.saccade_at_s = round_ms(st.time_s + a.latency_s);
+  a.saccade_at_s = std::max(round_ms(t0 + a.latency_s), round_ms(st.time_s + 0.001));
 }
 
 /// A catch-up saccade on the pursued target: its own short latency (de Brouwer et al. 2002).
@@ -242,7 +278,7 @@ void begin_fixation(const Scenario& sc, SimState& st, int agent, double t_s) {
   AgentState& a = st.agents[agent];
   // Reached after the saccade ended (head, trunk or feet brought the target in): the
   // hold counts from when the eyes got there.
-  if (a.awaiting_fixation) a.hold_until_s = std::max(a.hold_until_s, round_ms(t_s + hold_time(sc, a)));
+  if (a.awaiting_fixation) a.hold_until_s = std::max(a.hold_until_s, round_ms(t_s + a.timer_s));
   a.awaiting_fixation = false;
   a.in_fixation = true;
   a.fixation_entry = a.current;
@@ -279,7 +315,10 @@ void land(const Scenario& sc, SimState& st, int agent, double t_s) {
   AgentState& a = st.agents[agent];
   a.phase = GazePhase::Fixating;
   a.landing_s = t_s;
-  if (!a.catch_up) a.hold_until_s = round_ms(t_s + hold_time(sc, a));  // a catch-up keeps the pursuit's hold
+  if (!a.catch_up) {  // a catch-up keeps the pursuit's hold
+    a.timer_s = hold_time(sc, a);
+    a.hold_until_s = round_ms(t_s + a.timer_s);
+  }
   a.awaiting_fixation = !a.catch_up;
   a.catch_up = false;
   a.head_following = t_s - a.saccade_start_s + 1e-9 < a.plan.settle_s();
@@ -311,26 +350,67 @@ void serve_current(AgentState& a) {
   if (a.phase == GazePhase::Fixating) a.current_from_list = false;
 }
 
-void try_decide(const Scenario& sc, SimState& st, int agent) {
+/// When its timer fires and nothing new is due the eyes still move (CRISP: each
+/// firing starts a saccade): a refixation of the same object, refixation_deg from
+/// the current target in a random direction, kept on the figure's surface.
+GazeEntry refixation_entry(const Scenario& sc, SimState& st, int agent) {
+  AgentState& a = st.agents[agent];
+  const Vec3 eye = cyclopean_eye(a.body, a.he);
+  const Vec3 p = entry_point(sc, st, a.current);
+  Vec3 d = p - eye;
+  const double dist = std::max(d.norm(), 1e-3);
+  d /= dist;
+  const Vec3 u = (std::abs(d.z()) < 0.9 ? d.cross(Vec3::UnitZ()) : d.cross(Vec3::UnitX())).normalized();
+  const Vec3 v = d.cross(u);
+  const double phi = 6.283185307179586 * a.rng.uniform();
+  const double off = dist * std::tan(sc.settings.model.refixation_deg * kRadPerDeg);
+  GazeEntry e = a.current;
+  e.kind = TargetKind::Point;
+  e.follow_agent = -1;
+  e.refixation = true;
+  e.index = a.in_fixation ? a.fixation_landed : entry_figure(sc, a.current);
+  e.point = p + off * (std::cos(phi) * u + std::sin(phi) * v);
+  if (e.index >= 0) e.point = closest_surface_point(placed_now(sc, st, e.index), e.point);
+  return e;
+}
+
+/// GazeNet decides at frame time; a program it starts begins at t0 (the timer's
+/// firing, since the last frame, or now). When the eyes stay, a timer that has
+/// fired restarts from t0.
+void try_decide(const Scenario& sc, SimState& st, int agent, double t0) {
   AgentState& a = st.agents[agent];
   GazeEntry e;
   bool from_list = false;
   a.spontaneous_active = false;
+  const bool timer_fired = t0 + 1e-9 >= a.hold_until_s;
+  auto restart_timer = [&] {
+    if (!timer_fired) return;
+    a.timer_s = hold_time(sc, a);
+    a.hold_until_s = round_ms(t0 + a.timer_s);
+  };
   const Choice c = decide(sc, st, agent, e, from_list);
   if (c == Choice::Shift) {
     if (a.phase == GazePhase::Fixating && a.current.same_target(e)) {
       // Already looking there: the entry is served by the fixation in progress.
       if (from_list) a.current_from_list = true;
-      a.hold_until_s = round_ms(st.time_s + hold_time(sc, a));
+      restart_timer();
       return;
     }
     if (!a.spontaneous_active) a.candidates_valid = false;  // a task or capture ends the episode
-    begin_programming(sc, st, agent, e, from_list);
+    begin_programming(sc, st, agent, e, from_list, t0);
   } else {
     // Nothing new to look at: a task glance is done though the eyes stay.
     // A pursuit kept on by distraction stays on PList while it lasts.
+    const bool pursuing = tracking(sc, st, agent) ||
+                          (a.current.kind == TargetKind::Figure && st.figures[a.current.index].moving);
     if (!tracking(sc, st, agent)) serve_current(a);
-    a.hold_until_s = round_ms(st.time_s + hold_time(sc, a));  // hold for another period before re-deciding
+    // The initial line of sight is no object to refixate.
+    if (timer_fired && !pursuing && a.phase == GazePhase::Fixating && a.in_fixation &&
+        a.current.source != Source::None && sc.settings.model.refixation_deg > 0.0) {
+      begin_programming(sc, st, agent, refixation_entry(sc, st, agent), false, t0);
+      return;
+    }
+    restart_timer();
   }
 }
 
@@ -415,11 +495,24 @@ void decide_now(const Scenario& sc, SimState& st, int agent) {
       // The shift is not over while head, trunk or feet still carry pinned eyes toward the target.
       if (a.head_following && a.he.pinned) break;
       const bool moving_target = a.current.kind == TargetKind::Figure && st.figures[a.current.index].moving;
+      // The timer fired since the last frame: the program counts from its firing, and
+      // GazeNet chooses the target now, with what the nets posted meanwhile (CRISP
+      // selects the target in the labile stage).
+      // The nets of this frame ran before the eyes landed in it: a timer that fired so
+      // soon waits for the next frame, whose nets have seen the landing.
+      const bool nets_saw_landing = st.frame == 0 || a.landing_s <= T - sc.dt() + 1e-9;
+      const bool timer_due = a.hold_until_s <= T + 1e-9 && nets_saw_landing;
+      // Express saccades: a post reaching an agent whose attention is disengaged
+      // (looking spontaneously) starts a program at once (Fischer and Ramsperger 1984).
+      const bool disengaged = a.current.level == Level::Spontaneous && !a.awaiting_fixation;
+      const bool posted = !a.intention.empty() || !a.plist.empty();
       if (moving_target && a.pursuit_error_deg > p.catch_up_threshold_deg && T + 1e-9 < a.hold_until_s) {
         // Pursuit fell behind: a catch-up saccade onto the same target (Bahill 1983).
         begin_catch_up(sc, st, agent);
-      } else if (T + 1e-9 >= a.hold_until_s) {
-        try_decide(sc, st, agent);
+      } else if (disengaged && posted && !timer_due) {
+        try_decide(sc, st, agent, T);
+      } else if (timer_due) {
+        try_decide(sc, st, agent, std::max(a.hold_until_s, T));
         if (a.phase == GazePhase::Fixating && moving_target && a.pursuit_error_deg > p.catch_up_threshold_deg)
           begin_catch_up(sc, st, agent);
       }
@@ -437,7 +530,7 @@ void decide_now(const Scenario& sc, SimState& st, int agent) {
         a.phase = GazePhase::Fixating;
         a.catch_up = false;
         a.candidates_valid = false;
-        try_decide(sc, st, agent);
+        try_decide(sc, st, agent, T);
       }
       break;
     }
@@ -452,15 +545,12 @@ double mean_latency_s(const Scenario& sc, const SimState& st, int agent, const G
                       double* inflation) {
   const ModelParameters& p = sc.settings.model;
   const AgentState& a = st.agents[agent];
-  // Express saccades only when attention is not engaged by a task (seed ch. 3).
-  const bool engaged = target.level == Level::Intentional || attention_engaged(st, agent);
-  const double base = engaged ? p.engaged_latency_s : p.express_latency_s;
   const double competing = static_cast<double>(a.intention.size() + a.plist.size());  // besides the target
   double extra = p.latency_per_competing_item_s * competing;
   if (target.level == Level::Intentional && divided_attention(st, agent))
     extra += p.divided_attention_plist_s * static_cast<double>(a.plist.size());
   if (inflation) *inflation = extra;
-  return base + extra;
+  return p.saccade_program_s + extra;
 }
 
 GazeEntry initial_gaze_entry(const AgentState& a) {
@@ -484,8 +574,8 @@ void gaze_net(const Scenario& sc, SimState& st, int agent, FrameLog& log) {
   a.on_target = a.phase != GazePhase::Saccade && stable && on_target(sc, st, a, a.current, foveal_radius_deg(sc, agent));
   if (a.on_target && !a.in_fixation) begin_fixation(sc, st, agent, round_ms(st.time_s));
   if (!a.on_target && a.in_fixation) end_fixation(st, agent, round_ms(st.time_s), log);
-  if (a.phase != GazePhase::Saccade)
-    nets_on_gaze(sc, st, agent, cyclopean_eye(a.body, a.he), cyclopean_gaze(a.body, a.he), st.time_s);
+  nets_on_gaze(sc, st, agent, cyclopean_eye(a.body, a.he), cyclopean_gaze(a.body, a.he), st.time_s,
+               a.phase != GazePhase::Saccade);
   // 3. GazeNet decides at t_k.
   decide_now(sc, st, agent);
 }

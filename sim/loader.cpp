@@ -197,8 +197,11 @@ struct ParamSpec {
 #define AVA_P(field, lo, hi, lo_open, unit) ParamSpec{#field, &ModelParameters::field, Range{lo, hi, lo_open, false, unit}}
 const std::vector<ParamSpec>& param_specs() {
   static const std::vector<ParamSpec> specs = {
-      AVA_P(express_latency_s, 0, 5, true, "s"),
-      AVA_P(engaged_latency_s, 0, 5, true, "s"),
+      AVA_P(timer_mean_s, 0, 10, true, "s"),
+      AVA_P(inspection_difficulty, 0, 100, false, ""),
+      AVA_P(task_difficulty, 0, 100, false, ""),
+      AVA_P(refixation_deg, 0, 30, false, "deg"),
+      AVA_P(saccade_program_s, 0, 5, true, "s"),
       AVA_P(latency_cv, 0, 1, false, ""),
       AVA_P(min_latency_s, 0, 5, false, "s"),
       AVA_P(non_labile_s, 0, 5, false, "s"),
@@ -206,8 +209,6 @@ const std::vector<ParamSpec>& param_specs() {
       AVA_P(divided_attention_plist_s, 0, 1, false, "s"),
       AVA_P(saccade_ms_per_deg, 0, 100, false, "ms/deg"),
       AVA_P(saccade_intercept_ms, 0, 1000, false, "ms"),
-      AVA_P(min_fixation_s, 0, 10, false, "s"),
-      AVA_P(spontaneous_dwell_s, 0, 10, false, "s"),
       AVA_P(min_pursuit_s, 0, 10, false, "s"),
       AVA_P(pursuit_max_speed_deg_s, 0, 1000, true, "deg/s"),
       AVA_P(catch_up_threshold_deg, 0, 90, true, "deg"),
@@ -232,6 +233,8 @@ const std::vector<ParamSpec>& param_specs() {
       AVA_P(uneven_ground_threshold_frames, 1, kMaxFrames, false, "frames"),
       AVA_P(ground_lookahead_m, 0, 100, false, "m"),
       AVA_P(monitor_threshold_frames, 1, kMaxFrames, false, "frames"),
+      AVA_P(monitor_lead_s, 0, 10, false, "s"),
+      AVA_P(seev_effort_per_90_deg, 0, 100, false, ""),
       AVA_P(limit_factor, 0, 1, true, ""),
       AVA_P(avoid_distance_m, 0, 1000, false, "m"),
       AVA_P(avoid_repost_frames, 1, kMaxFrames, false, "frames"),
@@ -763,17 +766,20 @@ void Loader::settings(const Map& m) {
     struct IntSpec {
       const char* name;
       int ModelParameters::*d;
+      int lo, hi;
     };
-    static const IntSpec kInts[] = {{"spontaneous_candidates", &ModelParameters::spontaneous_candidates},
-                                    {"plist_capacity", &ModelParameters::plist_capacity}};
+    static const IntSpec kInts[] = {{"spontaneous_candidates", &ModelParameters::spontaneous_candidates, 1, 1000},
+                                    {"plist_capacity", &ModelParameters::plist_capacity, 1, 1000},
+                                    {"timer_states", &ModelParameters::timer_states, 0, 64}};
     for (const auto& p : kInts) names.emplace_back(p.name);
     const Map mm(*this, *v, names);
     for (const auto& [key, val] : mm.fields()) {
       bool whole = false;
       for (const auto& p : kInts) {
         if (key != p.name) continue;
-        const double x = number(val, Range{1, 1000});
-        if (x != std::floor(x)) fail(val, "expected a whole number in [1, 1000], got " + fmt(x));
+        const double x = number(val, Range{static_cast<double>(p.lo), static_cast<double>(p.hi)});
+        if (x != std::floor(x))
+          fail(val, "expected a whole number in [" + std::to_string(p.lo) + ", " + std::to_string(p.hi) + "], got " + fmt(x));
         st.model.*(p.d) = static_cast<int>(x);
         whole = true;
       }
@@ -1201,7 +1207,7 @@ TargetRef Loader::goal_ref(const Val& v) const {
 void Loader::request(const Val& v, int id) {
   const Map m(*this, v,
               {"agent", "action", "object", "goal", "sites", "avoid", "limit", "duration", "threshold",
-               "limit_threshold", "goal_threshold", "ground_threshold", "first_post", "mode"});
+               "limit_threshold", "goal_threshold", "ground_threshold", "first_post", "mode", "bandwidth", "value"});
   Request r;
   r.id = id;
   r.loc = SourceLoc{v.mark.line + 1, v.mark.column + 1};
@@ -1245,7 +1251,7 @@ void Loader::request(const Val& v, int id) {
   const bool monitorish = r.action == Action::Monitor || r.action == Action::LimitMonitor;
   if (r.action == Action::Walk) allowed.insert(allowed.end(), {"goal", "avoid", "goal_threshold", "ground_threshold", "first_post"});
   if (motor || r.action == Action::PutDown) allowed.insert(allowed.end(), {"object", "goal", "sites", "avoid"});
-  if (monitorish) allowed.insert(allowed.end(), {"object", "sites", "limit", "threshold", "limit_threshold", "first_post"});
+  if (monitorish) allowed.insert(allowed.end(), {"object", "sites", "limit", "threshold", "limit_threshold", "first_post", "bandwidth", "value"});
   if (r.action == Action::Search) allowed.insert(allowed.end(), {"object", "sites"});
   for (const auto& [key, val] : m.fields())
     if (!val.is_null() && std::find(allowed.begin(), allowed.end(), key) == allowed.end())
@@ -1313,6 +1319,18 @@ void Loader::request(const Val& v, int id) {
   }
   if (monitorish) {
     r.threshold_frames = mp.monitor_threshold_frames;
+    if (auto x = m.opt("value")) r.value = number(*x, Range{0, 1000, true, false, ""});
+    if (auto x = m.opt("bandwidth")) {
+      if (auto t = m.opt("threshold"))
+        fail(*t, "give threshold or bandwidth, not both (bandwidth sets the threshold: 1 / (2 x bandwidth x value))");
+      r.bandwidth_hz = number(*x, Range{0, 100, true, false, "Hz"});
+      // Senders 1964, weighted by SEEV's value (Wickens et al. 2003): due 1 / (2 W V) after the last sample.
+      r.threshold_frames = sc_.settings.frame_rate_hz / (2.0 * r.bandwidth_hz * r.value);
+      if (r.threshold_frames < 1.0)
+        fail(*x, "with value " + fmt(r.value) + " asks for a sample every " + fmt(r.threshold_frames) +
+                     " frames (1 / (2 x bandwidth x value) s); expected at least 1 frame between samples "
+                     "(bandwidth x value at most " + fmt(sc_.settings.frame_rate_hz / 2) + " Hz at this frame rate)");
+    }
     if (auto x = m.opt("threshold")) r.threshold_frames = frames(*x, th);
     r.limit_threshold_frames = r.threshold_frames * mp.limit_factor;
     if (auto x = m.opt("limit_threshold")) {

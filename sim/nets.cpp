@@ -19,9 +19,11 @@ bool GazeList::post(const GazeEntry& e) {
   return true;
 }
 
-GazeEntry GazeList::remove_head() {
-  GazeEntry e = items_.front();
-  items_.erase(items_.begin());
+GazeEntry GazeList::remove_head() { return remove_at(0); }
+
+GazeEntry GazeList::remove_at(std::size_t i) {
+  GazeEntry e = items_[i];
+  items_.erase(items_.begin() + static_cast<std::ptrdiff_t>(i));
   return e;
 }
 
@@ -279,6 +281,9 @@ void build_nets(const Scenario& sc, SimState& st) {
 
 namespace {
 
+/// How early a monitored site with threshold `thr` s is posted: monitor_lead_s, at most half the threshold.
+double monitor_lead(const ModelParameters& p, double thr) { return std::min(p.monitor_lead_s, 0.5 * thr); }
+
 bool blocks_queue(Action a) { return has_motor(a) || a == Action::Search; }
 
 void start_eye(const Scenario& sc, SimState& st, int request) {
@@ -295,8 +300,9 @@ void start_eye(const Scenario& sc, SimState& st, int request) {
     const double dt = sc.dt();
     switch (n.kind) {
       case NetKind::Monitor: {
-        // Memory "as if" last seen so that the first post comes after first_post frames.
-        const double seen = st.time_s - (r.threshold_frames - r.first_post_frames) * dt;
+        // Memory "as if" last sampled so that the first post comes after first_post frames.
+        const double seen = st.time_s - (r.threshold_frames - r.first_post_frames) * dt +
+                            monitor_lead(sc.settings.model, r.threshold_frames * dt);
         for (int k = 0; k < n.site_count; ++k) st.net_sites[n.first_site + k].seen_s = seen;
         break;
       }
@@ -427,14 +433,6 @@ void task_queue_manager(const Scenario& sc, SimState& st, int agent) {
 
 // --- nets -----------------------------------------------------------------------------
 
-bool attention_engaged(const SimState& st, int agent) {
-  const AgentState& a = st.agents[agent];
-  for (int i = 0; i < a.net_count; ++i) {
-    if (is_task_phase(st.nets[a.first_net + i].phase)) return true;
-  }
-  return false;
-}
-
 int active_net_count(const SimState& st, int agent) {
   const AgentState& a = st.agents[agent];
   int n = 0;
@@ -474,9 +472,12 @@ void update_monitor(const Scenario& sc, SimState& st, Net& n, const Request& r, 
     return;
   }
   const double thr = (limit ? r.limit_threshold_frames : r.threshold_frames) * sc.dt();
+  const double lead = monitor_lead(sc.settings.model, thr);
   for (int k = 0; k < n.site_count; ++k) {
     NetSite& s = st.net_sites[n.first_site + k];
-    if (st.time_s - s.seen_s + 1e-9 >= thr && !entry_outstanding(a, s.entry)) a.intention.post(s.entry);
+    // Posted `lead` before it falls due; a site on the line of sight is sampled
+    // again where it is (nets_on_gaze), not posted.
+    if (st.time_s - s.seen_s + lead + 1e-9 >= thr && !s.foveated && !entry_outstanding(a, s.entry)) a.intention.post(s.entry);
   }
 }
 
@@ -484,10 +485,11 @@ void update_locomotion(const Scenario& sc, SimState& st, Net& n, int net_index, 
   AgentState& a = st.agents[n.agent];
   const double dt = sc.dt();
   const GazeEntry goal = target_entry(r.goal, Source::LocomotionNet, net_index);
-  if (st.time_s - n.goal_seen_s + 1e-9 >= r.goal_threshold_frames * dt && !entry_outstanding(a, goal))
+  if (st.time_s - n.goal_seen_s + 1e-9 >= r.goal_threshold_frames * dt && !n.goal_foveated &&
+      !entry_outstanding(a, goal))
     a.intention.post(goal);
   const double ground_thr = ground_threshold_frames(sc, st, n.agent, r) * dt;
-  if (st.time_s - n.ground_seen_s + 1e-9 >= ground_thr) {
+  if (st.time_s - n.ground_seen_s + 1e-9 >= ground_thr && !n.ground_foveated) {
     // The ground ahead of the feet: a point that travels with the walker.
     GazeEntry g;
     g.kind = TargetKind::Point;
@@ -672,28 +674,41 @@ void update_nets(const Scenario& sc, SimState& st, int agent) {
   }
 }
 
-void nets_on_gaze(const Scenario& sc, SimState& st, int agent, const Vec3& eye, const Vec3& gaze, double t_s) {
+void nets_on_gaze(const Scenario& sc, SimState& st, int agent, const Vec3& eye, const Vec3& gaze, double t_s,
+                  bool eyes_still) {
   AgentState& a = st.agents[agent];
   const double fovea = 0.5 * sc.agents[agent].fov.foveal_deg;
-  auto in_fovea = [&](const Vec3& p) { return angle_between_deg(p - eye, gaze) <= fovea; };
+  const double dt = sc.dt();
+  auto in_fovea = [&](const Vec3& p) { return eyes_still && angle_between_deg(p - eye, gaze) <= fovea; };
+  // A sample: the first frame on the line of sight after being off it, and again each
+  // time it falls due while the eyes stay (Senders 1964 counts samples onset to onset).
+  auto sample = [&](bool inside, bool& foveated, double& seen_s, double threshold_s) {
+    if (inside && (!foveated || t_s - seen_s + 1e-9 >= threshold_s)) seen_s = t_s;
+    foveated = inside;
+  };
   for (int i = 0; i < a.net_count; ++i) {
     Net& n = st.nets[a.first_net + i];
     if (!is_task_phase(n.phase)) continue;
+    const Request& r = sc.requests[n.request];
     switch (n.kind) {
-      case NetKind::Monitor:
+      case NetKind::Monitor: {
+        const double thr = (n.limit_active ? r.limit_threshold_frames : r.threshold_frames) * dt;
         for (int k = 0; k < n.site_count; ++k) {
           NetSite& s = st.net_sites[n.first_site + k];
-          if (in_fovea(entry_point(sc, st, s.entry))) s.seen_s = t_s;
+          sample(in_fovea(entry_point(sc, st, s.entry)), s.foveated, s.seen_s, thr);
         }
         break;
+      }
       case NetKind::Locomotion: {
-        const Request& r = sc.requests[n.request];
-        if (in_fovea(entry_point(sc, st, target_entry(r.goal, Source::LocomotionNet, -1)))) n.goal_seen_s = t_s;
+        sample(in_fovea(entry_point(sc, st, target_entry(r.goal, Source::LocomotionNet, -1))), n.goal_foveated,
+               n.goal_seen_s, r.goal_threshold_frames * dt);
         // The ground near the path ahead: the line of sight meets the ground within a few metres.
-        if (gaze.z() < -1e-6) {
+        bool ground = false;
+        if (eyes_still && gaze.z() < -1e-6) {
           const Vec3 g = eye - (eye.z() / gaze.z()) * gaze;
-          if (std::hypot(g.x() - a.body.feet.x(), g.y() - a.body.feet.y()) < 4.0) n.ground_seen_s = t_s;
+          ground = std::hypot(g.x() - a.body.feet.x(), g.y() - a.body.feet.y()) < 4.0;
         }
+        sample(ground, n.ground_foveated, n.ground_seen_s, ground_threshold_frames(sc, st, agent, r) * dt);
         break;
       }
       case NetKind::Limit:
@@ -702,6 +717,34 @@ void nets_on_gaze(const Scenario& sc, SimState& st, int agent, const Vec3& eye, 
         break;
     }
   }
+}
+
+double site_threshold_s(const Scenario& sc, const SimState& st, int net_site) {
+  const NetSite& s = st.net_sites[static_cast<std::size_t>(net_site)];
+  const Net& n = st.nets[static_cast<std::size_t>(s.entry.net)];
+  if (n.kind != NetKind::Monitor || !is_task_phase(n.phase)) return 0.0;
+  const Request& r = sc.requests[n.request];
+  if (r.action == Action::LimitMonitor && !n.limit_active) return 0.0;
+  return (n.limit_active ? r.limit_threshold_frames : r.threshold_frames) * sc.dt();
+}
+
+bool seev_score(const Scenario& sc, const SimState& st, const GazeEntry& e, const Vec3& eye, const Vec3& gaze,
+                double& score) {
+  if (e.source != Source::MonitorNet || e.net < 0) return false;
+  const Net& n = st.nets[static_cast<std::size_t>(e.net)];
+  if (n.kind != NetKind::Monitor) return false;
+  for (int k = 0; k < n.site_count; ++k) {
+    const int si = n.first_site + k;
+    const NetSite& s = st.net_sites[static_cast<std::size_t>(si)];
+    if (!s.entry.same_target(e)) continue;
+    const double thr = site_threshold_s(sc, st, si);
+    if (thr <= 0.0) return false;
+    const double overdue = (st.time_s - s.seen_s) / thr;
+    const double angle = angle_between_deg(entry_point(sc, st, e) - eye, gaze);
+    score = sc.requests[n.request].value * overdue - sc.settings.model.seev_effort_per_90_deg * angle / 90.0;
+    return true;
+  }
+  return false;
 }
 
 void nets_on_fixation_start(const Scenario& sc, SimState& st, int agent, const GazeEntry& entry, int landed) {

@@ -31,17 +31,28 @@ void motion_sensor(const Scenario& sc, SimState& st, int agent);
 /// times 1 + E / motion_eccentricity_e2_deg (McKee and Nakayama 1984).
 double motion_threshold_rad_s(const ModelParameters& p, double eccentricity_deg);
 
-/// The line of sight (cyclopean eye, unit direction) at time t while the eyes are
-/// not in flight: nets refresh the memory of the sites that fall within the
-/// agent's foveal radius of it (memory-uncertainty model, seed 3.1 after Moray 1993).
-void nets_on_gaze(const Scenario& sc, SimState& st, int agent, const Vec3& eye, const Vec3& gaze, double t_s);
+/// The line of sight (cyclopean eye, unit direction) at time t: nets sample the
+/// sites that fall within the agent's foveal radius of it (memory-uncertainty model,
+/// seed 3.1 after Moray 1993). A sample is the first frame a site is on the line of
+/// sight, and again each time it falls due while it stays there; `eyes_still` false
+/// (in flight) takes none and ends every such stay.
+void nets_on_gaze(const Scenario& sc, SimState& st, int agent, const Vec3& eye, const Vec3& gaze, double t_s,
+                  bool eyes_still);
+
+/// The threshold in force for monitored site `net_site` (SimState::net_sites), s:
+/// the limit threshold while the limit holds; 0 while it is not monitored.
+double site_threshold_s(const Scenario& sc, const SimState& st, int net_site);
+
+/// SEEV (Wickens et al. 2003) score of a monitoring entry of IntentionList: value x
+/// (time since its sample / threshold in force) - seev_effort_per_90_deg x shift
+/// angle / 90 deg. False for entries that no MonitorNet posted.
+bool seev_score(const Scenario& sc, const SimState& st, const GazeEntry& e, const Vec3& eye, const Vec3& gaze,
+                double& score);
 
 /// A logged fixation began on `entry` (the line of sight is on it; `landed` is the
 /// figure it lies on): the figure is seen, a search target acquired (seed 4.2.4).
 void nets_on_fixation_start(const Scenario& sc, SimState& st, int agent, const GazeEntry& entry, int landed);
 
-/// Is any task net of the agent running (attention engaged, seed ch. 3)?
-bool attention_engaged(const SimState& st, int agent);
 /// Number of the agent's nets that are Active or Released.
 int active_net_count(const SimState& st, int agent);
 /// The sampling rate the agent's running monitoring nets demand: the sum over

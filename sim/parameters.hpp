@@ -6,22 +6,29 @@
 namespace ava {
 
 struct ModelParameters {
-  // --- Saccade latency (seed ch. 3) -------------------------------------------
-  double express_latency_s = 0.100;  ///< s; attention not engaged: express saccades ~100 ms (seed ch. 3, Fisher 1986; Fischer and Ramsperger 1984)
-  double engaged_latency_s = 0.200;  ///< s; attending a task: ~200 ms (seed ch. 3, Fisher 1986)
-  double latency_cv = 0.10;          ///< coefficient of variation of latency, LATER model: 1/latency normal (Carpenter and Williams 1995); 0 = fixed latencies
-  double min_latency_s = 0.080;      ///< s; floor of a drawn latency: the 80-100 ms that cannot be cancelled (Fischer and Ramsperger 1984)
-  double non_labile_s = 0.080;       ///< s; last part of a latency that cannot be cancelled (Fischer and Ramsperger 1984: 80-100 ms)
-  double latency_per_competing_item_s = 0.025;  ///< s per item beyond the first on IntentionList+PList: "response time grows with the number of events vying" (seed ch. 3, Hirst 1986); the value is this model's choice
-  double divided_attention_plist_s = 0.025;     ///< s per PList item added to task-target latency under visual search or parallel tasks (seed 4.2); model's choice
+  // --- Saccade timing: CRISP's stages (Nuthmann, Smith, Engbert and Henderson 2010) ------
+  // A fixation lasts a random-walk timer, then a saccade program: a labile stage that
+  // can be cancelled and retargeted, then a non-labile one. The timer restarts at each
+  // fixation onset; processing difficulty slows it. A post that reaches a disengaged
+  // agent (looking spontaneously) starts a program at once: an express saccade; an
+  // engaged agent waits for its timer (Fischer and Ramsperger 1984; Fischer 1986).
+  int timer_states = 3;              ///< states of the random-walk timer [0, 64]: its duration is Gamma(N, mean/N), CV 1/sqrt(N); 0 = a fixed timer. N = 3 gives the right-skewed spread of Rayner 1998 and Cohen 1977 (model's choice)
+  double timer_mean_s = 0.145;       ///< s; timer mean at the least processing difficulty, a search fixation: with the program ~255 ms (Rayner 1998: visual search ~275 ms)
+  double inspection_difficulty = 1.40; ///< free (spontaneous) inspection slows the timer by 1 + this: ~460 ms uncut, ~320 ms with those that posts cut short (Rayner 1998: scene perception ~330 ms)
+  double task_difficulty = 0.15;     ///< a task glance (monitor, reach, walk) slows it by 1 + this: ~300 ms with the program, between search and scene viewing (Rayner 1998; Cohen 1977, driving: 360 +- 220 ms)
+  double refixation_deg = 1.5;       ///< deg; when the timer fires with nothing new due, the eyes refixate the same object this far away (CRISP: each firing starts a saccade); 0 = stay; model's choice
+  double saccade_program_s = 0.110;  ///< s; mean of the program, decision to saccade onset: the express latency when attention is disengaged (Fischer and Ramsperger 1984: 90-120 ms)
+  double latency_cv = 0.15;          ///< coefficient of variation of the program, LATER model: 1/latency normal (Carpenter and Williams 1995); 0 = fixed
+  double min_latency_s = 0.080;      ///< s; floor of a drawn program: the 80-100 ms that cannot be cancelled (Fischer and Ramsperger 1984)
+  double non_labile_s = 0.080;       ///< s; last part of a program that cannot be cancelled (Fischer and Ramsperger 1984: 80-100 ms)
+  double latency_per_competing_item_s = 0.005;  ///< s per item beyond the first on IntentionList+PList, added to the program: "response time grows with the number of events vying" (seed ch. 3, Hirst 1986), kept small because prosaccade latency stays nearly flat over 1-8 alternatives (Kveraga, Boucher and Hughes 2002, "Saccades operate in violation of Hick's law")
+  double divided_attention_plist_s = 0.025;     ///< s per PList item added to a task target's program under visual search or parallel tasks (seed 4.2); model's choice
 
   // --- Saccade duration: main sequence --------------------------------------------
   double saccade_ms_per_deg = 2.2;   ///< ms/deg (Carpenter 1988, main sequence)
   double saccade_intercept_ms = 21;  ///< ms (Carpenter 1988)
 
   // --- Fixations -------------------------------------------------------------------
-  double min_fixation_s = 0.100;     ///< s; fixations last 100-2000 ms (ISO 15007); gaze cannot be redirected earlier
-  double spontaneous_dwell_s = 0.200;  ///< s; with express latency gives ~300 ms scene-viewing fixations (Rayner 1998: ~330 ms)
   double min_pursuit_s = 0.400;      ///< s; a tracked object holds the gaze at least this long before GazeNet re-decides; model's choice
   double pursuit_max_speed_deg_s = 30.0;  ///< deg/s; above this pursuit falls behind, catch-up saccades (Bahill 1983)
   double catch_up_threshold_deg = 2.0;    ///< deg; position error that triggers a catch-up saccade; model's choice
@@ -53,6 +60,11 @@ struct ModelParameters {
   double uneven_ground_threshold_frames = 100;   ///< frames; same for uneven ground; model's choice
   double ground_lookahead_m = 1.5;      ///< m ahead of the feet; about two steps (Patla and Vickers 1997)
   double monitor_threshold_frames = 90; ///< frames; default memory-uncertainty threshold of a monitor request; model's choice
+  // A site given by `bandwidth` W (Hz) and `value` V is due 1 / (2 W V) after its last
+  // sample: Senders 1964 (Nyquist sampling of a signal of bandwidth W) weighted by
+  // SEEV's expected value (Wickens et al. 2003; Moray 1986: the cost of uncertainty).
+  double monitor_lead_s = 0.25;         ///< s; a monitored site is posted this long before it falls due (at most half its threshold), so that the glance lands about on time: about a program plus the rest of the fixation in progress (Senders 1964's observers sample at regular intervals); model's choice
+  double seev_effort_per_90_deg = 0.25; ///< SEEV effort: among due monitored sites the one with the highest value x overdue - this x (shift angle / 90 deg) wins (Wickens et al. 2003); model's choice
   double limit_factor = 0.5;            ///< threshold multiplier while a limit condition holds (seed 4.2.1, Moray 1993: more frequent near a limit); model's choice
   double avoid_distance_m = 1.0;        ///< m; avoid figures attended only this close (seed 4.2.7)
   double avoid_repost_frames = 30;      ///< frames; a LimitNet re-posts while its condition holds at most this often; model's choice

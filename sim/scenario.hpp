@@ -155,6 +155,8 @@ struct Request {
   bool parallel = false;      ///< starts with the previous request instead of after it
   double threshold_frames = 0;        ///< monitor: memory-uncertainty threshold (frames, > 0)
   double limit_threshold_frames = 0;  ///< monitor: threshold while the limit condition holds
+  double bandwidth_hz = 0;            ///< monitor: the site's signal bandwidth, Hz (0: threshold given instead)
+  double value = 1;                   ///< monitor: SEEV value of the sites (> 0; 1 unless given)
   double goal_threshold_frames = 0;   ///< walk: goal threshold
   double ground_threshold_frames = 0; ///< walk: ground threshold on ordinary ground
   double first_post_frames = 0;       ///< monitor/walk: frames after the start before the first post [>= 0]

@@ -48,6 +48,7 @@ struct GazeEntry {
   Source source = Source::SpontaneousNet;
   int net = -1;              ///< posting net (SimState::nets), -1 for the motion sensor / spontaneous
   int follow_agent = -1;     ///< Point only: the walker whose ground-ahead point this is, -1 for a fixed point
+  bool refixation = false;   ///< GazeNet's own small saccade within the object looked at (its timer fired, nothing new was due)
   /// The locomotion ground glance is a point that travels with the walker.
   bool travels_with_agent() const { return kind == TargetKind::Point && follow_agent >= 0; }
   bool same_target(const GazeEntry& o) const {
@@ -68,6 +69,7 @@ class GazeList {
   /// Appends unless the same target is already listed; false when full or present.
   bool post(const GazeEntry& e);
   GazeEntry remove_head();
+  GazeEntry remove_at(std::size_t i);
   /// Removes every entry for which `pred` holds (no allocation).
   template <class Pred>
   void remove_if(Pred pred) {
@@ -109,8 +111,10 @@ struct Net {
   double started_s = 0.0;      ///< when the net became Active
   double last_post_s = -1e30;  ///< LimitNet/ReachNet periodic posts
   // Locomotion: memory of goal and ground.
-  double goal_seen_s = 0.0;
-  double ground_seen_s = 0.0;
+  double goal_seen_s = 0.0;     ///< s; last sample of the goal
+  double ground_seen_s = 0.0;   ///< s; last sample of the ground ahead
+  bool goal_foveated = false;   ///< the goal was on the line of sight last frame
+  bool ground_foveated = false;
   // Search: progress.
   int search_step = 0;
   bool acquired = false;
@@ -121,7 +125,8 @@ struct Net {
 /// A monitored site of a MonitorNet and when it was last seen.
 struct NetSite {
   GazeEntry entry;     ///< what is posted
-  double seen_s = 0.0; ///< s; last frame the line of sight passed within the foveal radius of it
+  double seen_s = 0.0; ///< s; its last sample (nets_on_gaze)
+  bool foveated = false; ///< on the line of sight last frame
 };
 
 enum class GazePhase : std::uint8_t {
@@ -144,7 +149,8 @@ struct AgentState {
   HeadEyeState he;
   // --- GazeNet (event times are continuous, in whole ms; see gazenet.cpp) ---
   GazePhase phase = GazePhase::Fixating;
-  double hold_until_s = 0.0;   ///< Fixating: GazeNet may re-decide from this time
+  double hold_until_s = 0.0;   ///< Fixating: when the fixation's timer fires (GazeNet decides then)
+  double timer_s = 0.0;        ///< the timer drawn for the fixation in progress, s
   double saccade_at_s = 0.0;   ///< Programming: when the saccade starts
   double saccade_start_s = -1.0;///< Saccade (and the head following it): when the saccade started (-1: none yet)
   double landing_s = 0.0;      ///< when the last saccade ended

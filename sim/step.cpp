@@ -74,6 +74,7 @@ FrameLog make_frame_log(const Scenario& sc, const SimState& st) {
   for (const AgentState& a : st.agents) cap += a.intention.capacity() + a.plist.capacity() + 4;
   log.entries.reserve(cap);
   log.fixations.reserve(sc.agents.size());
+  log.site_threshold_s.assign(st.net_sites.size(), 0.0);
   // Every critical event can start or end, and each agent touch a few things, per frame.
   log.events.reserve(2 * sc.critical_events.size() + 8 * sc.agents.size() + 8);
   return log;
@@ -193,6 +194,8 @@ void step(const Scenario& sc, SimState& st, FrameLog& log) {
     collisions(sc, st, log, i);
     record_agent(sc, st, i, log);
   }
+  for (std::size_t i = 0; i < log.site_threshold_s.size(); ++i)
+    log.site_threshold_s[i] = site_threshold_s(sc, st, static_cast<int>(i));
   ++st.frame;
   st.time_s = static_cast<double>(st.frame) * sc.dt();
   const WorldContext ctx(sc, st);

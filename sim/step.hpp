@@ -78,6 +78,9 @@ struct FrameLog {
   std::vector<GazeEntry> entries;         ///< list contents, as displayed (attended entry first)
   std::vector<FixationRecord> fixations;  ///< fixations that ended this frame
   std::vector<EventRecord> events;        ///< critical onsets/ends and collisions of this frame
+  /// Per monitored site (SimState::net_sites): the threshold in force this frame, s;
+  /// the limit threshold while the limit holds, 0 while the site is not monitored.
+  std::vector<double> site_threshold_s;
 };
 
 /// Allocates the state for a run: figures at their start, agents at their start

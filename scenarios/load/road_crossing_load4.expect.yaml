@@ -6,7 +6,7 @@ ava_expectations: 1
 scenario: road_crossing_load4.yaml
 expect:
   critical_events.total: 1
-  critical_events.car_close.unattended: 1
+  critical_events.car_close.unattended: 0
   collisions.total: 0
   aoi.stanley.car.number_of_glances: {min: 1}
   aoi.stanley.traffic_light.yellow.number_of_glances: {min: 1}

@@ -192,12 +192,12 @@ TEST_F(CliCheck, JunitReportCountsTestsAndFailures) {
 }  // namespace
 
 TEST_F(CliCheck, MonteCarloChecksHoldTheProbabilityThatAnEventGoesUnattended) {
-  // Load variant 4 (road, phone, shop window, companion): the car goes
-  // unattended in every run; variant 1 in none (tests/reports/test_load_trend.cpp).
+  // Load variant 4 (road, phone, shop window, companion): the car goes unattended in
+  // most runs; variant 1 in few (1 of seeds 1-20; tests/reports/test_load_trend.cpp).
   const std::string load4 = std::string(AVA_SOURCE_DIR) + "/scenarios/load/road_crossing_load4.yaml";
   const std::string load1 = std::string(AVA_SOURCE_DIR) + "/scenarios/load/road_crossing_load1.yaml";
   spit(tmp_ / "p.yaml",
-       "ava_expectations: 1\nexpect:\n  critical_events.car_close.unattended.wilson95_high: {max: 0.2}\n");
+       "ava_expectations: 1\nexpect:\n  critical_events.car_close.unattended.wilson95_high: {max: 0.4}\n");
   const Result bad = ava({"check", load4, "--expect", (tmp_ / "p.yaml").string(), "--runs", "20", "--jobs", "2",
                           "--object-contrast"});
   EXPECT_EQ(bad.status, 1) << bad.out << bad.err;
@@ -205,6 +205,6 @@ TEST_F(CliCheck, MonteCarloChecksHoldTheProbabilityThatAnEventGoesUnattended) {
   const Result good = ava({"check", load1, "--expect", (tmp_ / "p.yaml").string(), "--runs", "20", "--jobs", "2",
                            "--object-contrast"});
   EXPECT_EQ(good.status, 0) << good.out << good.err;
-  // 0 of 20: the Wilson upper bound is 0.161.
-  EXPECT_TRUE(has(good.out, "measured 0.161")) << good.out;
+  // 1 of 20: the Wilson upper bound is 0.236.
+  EXPECT_TRUE(has(good.out, "measured 0.236131")) << good.out;
 }

@@ -340,7 +340,7 @@ TEST(FidelityGaze, MotionIsNoticedOnlyAfterTheObjectIsInViewForAWhile) {
       "    - {name: ball, shape: sphere, radius: 0.15, color: [0.9, 0.1, 0.1], motion: {path: [[3, 8, 1.5], "
       "[20, 8, 1.5]], speed: 2.5, start: 0.5}}\n"
       "agents:\n  - {name: al, position: [0, 0], heading: 0, seed: 3, distractibility: 0.3}\n"
-      "requests:\n  - {action: monitor, object: wall, threshold: 45}\n";
+      "requests:\n  - {action: monitor, object: wall, threshold: 15}\n";
   const Scenario sc = load_scenario_text(yaml, "occlusion.yaml");
   const int ball = *sc.find_figure("ball");
   long runs_seen = 0, noticed = 0, dropped_late = 0;
@@ -361,8 +361,13 @@ TEST(FidelityGaze, MotionIsNoticedOnlyAfterTheObjectIsInViewForAWhile) {
       const bool visible = in_field && (hit == -1 || hit == ball) && st.figures[ball].moving;
       if (visible && first_visible < 0) first_visible = log.frame;
       if (!visible) first_visible = -1;  // a new episode starts at the next visible frame
+      // PList as the logs show it: the entry being attended stays at its head.
       bool listed = false;
-      for (std::size_t i = 0; i < a.plist.size(); ++i) listed |= a.plist[i].index == ball;
+      for (int i = 0; i < f.plist_count; ++i) {
+        const GazeEntry& e = log.entries[f.list_begin + f.intention_count + i];
+        listed |= e.kind == TargetKind::Figure && e.index == ball;
+      }
+      (void)a;
       if (listed && posted < 0) {
         posted = log.frame;
         ASSERT_GE(first_visible, 0) << "seed " << seed << ": listed while not visible, frame " << log.frame;

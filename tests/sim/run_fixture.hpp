@@ -19,6 +19,7 @@ struct Fix {
   double start_s, end_s;      ///< event times
   double saccade_start_s;     ///< when the saccade that brought the eyes began (-1: the initial line of sight)
   double landing_s;           ///< when that saccade ended
+  bool refixation;            ///< a refixation within the object (GazeNet's timer fired, nothing new due)
 };
 
 struct FrameView {
@@ -62,7 +63,7 @@ inline RunResult run(const Scenario& sc, std::uint64_t seed) {
       r.fixations.push_back({x.agent, x.start_frame, x.end_frame, target_name(sc, x.entry, x.landed, x.point),
                              to_string(x.entry.kind), to_string(x.entry.level), to_string(x.entry.source), x.point,
                              x.he.head.pan_deg, x.he.head.tilt_deg, x.start_s, x.end_s, x.saccade_start_s,
-                             x.landing_s});
+                             x.landing_s, x.entry.refixation});
     }
     for (std::size_t i = 0; i < log.agents.size(); ++i) {
       const AgentFrame& f = log.agents[i];

@@ -66,21 +66,16 @@ TEST(GazeNet, SpontaneousLookingOnlyWhenBothListsAreEmpty) {
   EXPECT_GT(task, 0);
 }
 
-TEST(GazeNet, ExpressSaccadesWhenAttentionIsNotEngaged) {
-  // No task at all: the first (spontaneous) saccade starts after ~100 ms.
-  const Scenario idle = load(base_world("", ", distractibility: 0", "  model: {latency_cv: 0}\n") + "requests: []\n");
-  const SimState st = make_state(idle, 1);
-  GazeEntry spont;
-  spont.level = Level::Spontaneous;
-  EXPECT_DOUBLE_EQ(mean_latency_s(idle, st, 0, spont), 0.100);
-  // A task target: ~200 ms, plus 25 ms per competing item.
+TEST(GazeNet, TheProgramIsTheExpressLatencyPlusCompetingItems) {
+  // A saccade program (decision to onset) has the express latency, 110 ms (Fischer and
+  // Ramsperger 1984), plus 5 ms per competing list item (seed ch. 3; Kveraga et al. 2002).
   const Scenario task = load(base_world("", ", distractibility: 0", "  model: {latency_cv: 0}\n") +
                              "requests:\n  - {action: monitor, object: lamp, sites: [bulb]}\n");
   SimState st2 = make_state(task, 1);
   GazeEntry e;
   e.level = Level::Intentional;
   double inflation = -1;
-  EXPECT_DOUBLE_EQ(mean_latency_s(task, st2, 0, e, &inflation), 0.200);
+  EXPECT_DOUBLE_EQ(mean_latency_s(task, st2, 0, e, &inflation), 0.110);
   EXPECT_DOUBLE_EQ(inflation, 0.0);
   GazeEntry other = e;
   other.kind = TargetKind::Figure;
@@ -88,13 +83,14 @@ TEST(GazeNet, ExpressSaccadesWhenAttentionIsNotEngaged) {
     other.index = i;
     st2.agents[0].intention.post(other);
   }
-  EXPECT_NEAR(mean_latency_s(task, st2, 0, e, &inflation), 0.275, 1e-12);
-  EXPECT_NEAR(inflation, 0.075, 1e-12);
+  EXPECT_NEAR(mean_latency_s(task, st2, 0, e, &inflation), 0.125, 1e-12);
+  EXPECT_NEAR(inflation, 0.015, 1e-12);
 }
 
 TEST(GazeNet, FirstSaccadeLeavesAfterTheLatency) {
-  // Engaged (a monitor runs): the bulb posted at frame 0 is left for 0.2 s later, at
-  // that event time; until then the eyes hold their initial line of sight (target none).
+  // The bulb posted at frame 0 reaches eyes still on their initial line of sight
+  // (target none, attention disengaged): an express saccade leaves 0.110 s later, at
+  // that event time.
   const Scenario sc = load(base_world("", ", distractibility: 0", "  model: {latency_cv: 0}\n") +
                            "requests:\n  - {action: monitor, object: lamp, sites: [bulb]}\n");
   const RunResult r = run(sc, 1);
@@ -104,24 +100,24 @@ TEST(GazeNet, FirstSaccadeLeavesAfterTheLatency) {
   EXPECT_EQ(fx[0].source, "none");
   EXPECT_EQ(fx[0].start, 0);
   EXPECT_DOUBLE_EQ(fx[0].start_s, 0.0);
-  EXPECT_DOUBLE_EQ(fx[0].end_s, 0.200);
-  EXPECT_EQ(fx[0].end, 6);  // the step of frame 6 holds (0.1667 s, 0.2 s]
+  EXPECT_DOUBLE_EQ(fx[0].end_s, 0.110);
+  EXPECT_EQ(fx[0].end, 4);  // the step of frame 4 holds (0.1, 0.1333 s]
   EXPECT_EQ(r.at(0).target, "none");
-  EXPECT_EQ(r.at(5).target, "none");
-  EXPECT_EQ(r.at(6).target, "");  // in flight
+  EXPECT_EQ(r.at(3).target, "none");
+  EXPECT_EQ(r.at(4).target, "");  // in flight
   // It lands after the main-sequence duration of its amplitude, at that time.
   EXPECT_EQ(fx[1].target, "lamp.bulb");
   const double amp = angle_between_deg(Vec3(2, 8 - 0.08, 1.8 - 1.65), Vec3(0, 1, 0));
   const double dur = saccade_duration_s(amp, sc.settings.model);
-  EXPECT_NEAR(fx[1].saccade_start_s, 0.200, 1e-12);
-  EXPECT_NEAR(fx[1].start_s, std::round((0.200 + dur) * 1000.0) / 1000.0, 1e-12);
+  EXPECT_NEAR(fx[1].saccade_start_s, 0.110, 1e-12);
+  EXPECT_NEAR(fx[1].start_s, std::round((0.110 + dur) * 1000.0) / 1000.0, 1e-12);
   EXPECT_EQ(fx[1].start, static_cast<std::int64_t>(std::ceil(fx[1].start_s * 30 - 1e-9)));
   EXPECT_GT(fx[1].start_s - fx[0].end_s, 0.020) << "no saccade is logged as 0 ms";
 }
 
-TEST(GazeNet, FixationsLastAtLeastTheMinimum) {
+TEST(GazeNet, FixationsLastAtLeastTheProgramFloor) {
   // A fixation that begins at its landing and ends with a decided saccade to another
-  // target held at least min_fixation_s (100 ms).
+  // target lasts its timer and a program: at least min_latency_s (80 ms).
   const Scenario& sc = load_scenario(std::string(AVA_SOURCE_DIR) + "/scenarios/road_crossing.yaml");
   int checked = 0;
   for (int seed = 1; seed <= 5; ++seed) {
@@ -131,7 +127,7 @@ TEST(GazeNet, FixationsLastAtLeastTheMinimum) {
     if (fx[i].start_s != fx[i].landing_s || fx[i + 1].target == fx[i].target ||
         fx[i].end_s != fx[i + 1].saccade_start_s)
       continue;
-    EXPECT_GE(fx[i].end_s - fx[i].start_s, sc.settings.model.min_fixation_s - 1e-9)
+    EXPECT_GE(fx[i].end_s - fx[i].start_s, sc.settings.model.min_latency_s - 1e-9)
         << fx[i].target << " at " << fx[i].start_s << ", seed " << seed;
     ++checked;
   }
@@ -140,15 +136,17 @@ TEST(GazeNet, FixationsLastAtLeastTheMinimum) {
 }
 
 TEST(GazeNet, LargeShiftsTurnTheHeadSmallOnesDoNot) {
-  const RunResult r = run(load_scenario(std::string(AVA_SOURCE_DIR) + "/scenarios/road_crossing.yaml"), 1);
-  // The car, seen far to the right, is tracked with the head turned right;
-  // the yellow lamp, 35 degrees left and up, needs the head as well.
-  bool car = false;
-  for (const auto& f : r.of(0)) {
-    if (f.target == "car" && f.point.x() > 10) {
-      EXPECT_LT(f.head_pan, -20.0);  // right is negative pan
-      car = true;
+  // The right side of the road, 75 degrees to the right, is looked at with the head turned right.
+  const Scenario sc = load_scenario(std::string(AVA_SOURCE_DIR) + "/scenarios/road_crossing.yaml");
+  int car = 0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    const RunResult r = run(sc, seed);
+    for (const auto& f : r.of(0)) {
+      if (f.target == "road.right" && f.point.x() > 10) {
+        EXPECT_LT(f.head_pan, -20.0) << "seed " << seed;  // right is negative pan
+        ++car;
+      }
     }
   }
-  EXPECT_TRUE(car);
+  EXPECT_GE(car, 3);
 }

@@ -59,7 +59,7 @@ settings:
   conspicuity: rgb
   sky: "#9ebde6"
   ground_color: [0.45, 0.5, 0.4]
-  model: { engaged_latency_s: 0.25, monitor_threshold_frames: 80, spontaneous_candidates: 4 }
+  model: { saccade_program_s: 0.25, monitor_threshold_frames: 80, spontaneous_candidates: 4 }
 world:
   bounds: [[-40, -20], [40, 20]]
   figures:
@@ -204,10 +204,10 @@ TEST(Loader, FullScenarioLoadsWithExpectedValues) {
   EXPECT_NEAR(sc.settings.sky.r, 0x9e / 255.0, 1e-12);
   EXPECT_NEAR(sc.settings.sky.b, 0xe6 / 255.0, 1e-12);
   EXPECT_DOUBLE_EQ(sc.settings.ground.g, 0.5);
-  EXPECT_DOUBLE_EQ(sc.settings.model.engaged_latency_s, 0.25);
+  EXPECT_DOUBLE_EQ(sc.settings.model.saccade_program_s, 0.25);
   EXPECT_DOUBLE_EQ(sc.settings.model.monitor_threshold_frames, 80);
   EXPECT_EQ(sc.settings.model.spontaneous_candidates, 4);
-  EXPECT_DOUBLE_EQ(sc.settings.model.express_latency_s, ModelParameters{}.express_latency_s);
+  EXPECT_DOUBLE_EQ(sc.settings.model.timer_mean_s, ModelParameters{}.timer_mean_s);
   ASSERT_TRUE(sc.bounds.has_value());
   EXPECT_DOUBLE_EQ(sc.bounds->first.x(), -40);
   EXPECT_DOUBLE_EQ(sc.bounds->second.y(), 20);
@@ -682,6 +682,30 @@ TEST(LoaderErrors, GazeModelKeysOutOfRange) {
   EXPECT_DOUBLE_EQ(sc.agents[0].limits.trunk_pan_deg, 45.0);
   EXPECT_DOUBLE_EQ(sc.settings.model.pursuit_gain, 0.8);
   EXPECT_DOUBLE_EQ(sc.settings.model.eye_residual_deg, 12.0);
+}
+
+
+TEST(LoaderErrors, MonitoringFromTheSignalAndTheTimerModel) {
+  // issue 10: bandwidth and value of a monitor, CRISP's timer states.
+  const std::string w =
+      "ava: 1\nworld:\n  figures:\n    - {name: dial, shape: box, size: [0.1, 0.1, 0.1], position: [0, 1, 1]}\n" + kAgent +
+      "requests:\n";
+  EXPECT_ERROR(w + "  - {action: monitor, object: dial, bandwidth: 0.2, threshold: 30}\n", 9, 64,
+               "give threshold or bandwidth, not both");
+  EXPECT_ERROR(w + "  - {action: monitor, object: dial, bandwidth: 0}\n", 9, 48, "(0, 100] Hz");
+  EXPECT_ERROR(w + "  - {action: monitor, object: dial, bandwidth: 0.2, value: 0}\n", 9, 60, "(0, 1000]");
+  EXPECT_ERROR(w + "  - {action: monitor, object: dial, bandwidth: 20}\n", 9, 48,
+               "every 0.75 frames (1 / (2 x bandwidth x value) s); expected at least 1 frame between samples "
+               "(bandwidth x value at most 15 Hz");
+  EXPECT_ERROR(w + "  - {action: walk, goal: dial, bandwidth: 0.2}\n", 9, 43, "does not apply to walk");
+  EXPECT_ERROR("ava: 1\nsettings:\n  model: { timer_states: 2.5 }\n" + kAgent, 3, 26, "whole number in [0, 64]");
+  EXPECT_ERROR("ava: 1\nsettings:\n  model: { timer_states: 65 }\n" + kAgent, 3, 26, "[0, 64]");
+  // Bandwidth W and value V give the threshold 1 / (2 W V) s: 0.2 Hz, value 2 -> 1.25 s = 37.5 frames.
+  const Scenario sc = load_scenario_text(w + "  - {action: monitor, object: dial, bandwidth: 0.2, value: 2}\n", "ok.yaml");
+  EXPECT_DOUBLE_EQ(sc.requests[0].threshold_frames, 37.5);
+  EXPECT_DOUBLE_EQ(sc.requests[0].bandwidth_hz, 0.2);
+  EXPECT_DOUBLE_EQ(sc.requests[0].value, 2.0);
+  EXPECT_DOUBLE_EQ(sc.requests[0].limit_threshold_frames, 37.5 * 0.5);
 }
 
 }  // namespace

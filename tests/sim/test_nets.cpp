@@ -3,6 +3,7 @@
 // duration conditions, locomotion thresholds and terrain, LimitNets, search.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "run_fixture.hpp"
@@ -28,21 +29,50 @@ std::vector<std::int64_t> post_frames(const RunResult& r, const std::string& nam
   return out;
 }
 
-/// (post frame, frames since the last frame a fixation on `name` held): the memory
-/// of a site is as old as the last frame the line of sight was on it.
+/// Frames at which the memory model samples a site (sim/nets.hpp): the first frame
+/// of a stay of the line of sight on it (`on(frame)`), and again each `threshold`
+/// frames while the stay lasts.
+template <class On>
+std::vector<std::int64_t> sample_frames(const RunResult& r, On on, std::int64_t threshold, int agent = 0) {
+  std::vector<std::int64_t> out;
+  bool was = false;
+  for (const auto& f : r.frames) {
+    if (f.agent != agent) continue;
+    const bool is = on(f);
+    if (is && (!was || f.frame - out.back() >= threshold)) out.push_back(f.frame);
+    was = is;
+  }
+  return out;
+}
+
+/// (post frame, frames since the last sample of `name`, which lies at `where`): the
+/// memory of a site is as old as its last sample, taken when the line of sight passes
+/// within the foveal radius (2.5 deg) of it outside a saccade.
 std::vector<std::pair<std::int64_t, std::int64_t>> repost_gaps(const RunResult& r, const std::string& name,
+                                                                const Vec3& where, std::int64_t threshold,
                                                                 int agent = 0) {
   std::vector<std::pair<std::int64_t, std::int64_t>> out;
-  std::vector<std::int64_t> ends;
-  for (const auto& f : r.of(agent))
-    if (f.target == name && f.end > f.start) ends.push_back(f.end - 1);
+  const auto on = [&](const FrameView& f) {
+    return f.phase != GazePhase::Saccade && angle_between_deg(where - f.eye, f.gaze) <= 2.5;
+  };
+  const auto samples = sample_frames(r, on, threshold, agent);
   for (std::int64_t p : post_frames(r, name, agent)) {
     std::int64_t last = -1;
-    for (std::int64_t e : ends)
-      if (e <= p) last = e;
+    for (std::int64_t e : samples)
+      if (e < p) last = e;
     if (last >= 0) out.emplace_back(p, p - last);
   }
   return out;
+}
+
+/// Where the base world's lamp bulb is (static).
+Vec3 bulb(const Scenario& sc, const RunResult& r) { return r.final_state.site_world[*sc.find_site("lamp.bulb")]; }
+
+/// Frames before a monitored site falls due that its net posts it: monitor_lead_s
+/// (0.25 s), at most half the threshold, at 30 Hz; the post is the first whole frame.
+std::int64_t posted_after(std::int64_t threshold_frames) {
+  const double lead = std::min(0.25, 0.5 * threshold_frames / 30.0) * 30.0;
+  return static_cast<std::int64_t>(std::ceil(threshold_frames - lead - 1e-9));
 }
 
 std::vector<Fix> fixations_on(const RunResult& r, const std::string& target, int agent = 0) {
@@ -62,14 +92,11 @@ TEST(MonitorNet, PostsWhenTheMemoryUncertaintyThresholdIsReached) {
   const RunResult r = run(sc, 1);
   EXPECT_GE(fixations_on(r, "lamp.bulb").size(), 3u);
   EXPECT_EQ(post_frames(r, "lamp.bulb").front(), 0);  // unseen at the start: posted at once
-  // Every later post comes exactly `threshold` frames after the glance (the
-  // memory refreshes when the glance is done).
-  const auto gaps = repost_gaps(r, "lamp.bulb");
+  // Every later post comes `threshold` frames after the last sample (the glance's first
+  // frame), less the lead that lets the glance land on time: 60 - 7.5 -> 53 frames.
+  const auto gaps = repost_gaps(r, "lamp.bulb", bulb(sc, r), 60);
   ASSERT_GE(gaps.size(), 3u);
-  for (const auto& [frame, gap] : gaps) {
-    if (r.at(frame).target == "lamp.bulb") continue;  // still looking at it: the post is absorbed
-    EXPECT_EQ(gap, 60) << "post at frame " << frame;
-  }
+  for (const auto& [frame, gap] : gaps) EXPECT_EQ(gap, posted_after(60)) << "post at frame " << frame;
 }
 
 TEST(MonitorNet, LimitConditionShortensTheThreshold) {
@@ -79,13 +106,17 @@ TEST(MonitorNet, LimitConditionShortensTheThreshold) {
                            "limit: 'state(lamp) == \"yellow\"', limit_threshold: 20}\n");
   const RunResult r = run(sc, 1);
   int before = 0, after = 0;
-  for (const auto& [frame, gap] : repost_gaps(r, "lamp.bulb")) {
-    if (r.at(frame).target == "lamp.bulb") continue;  // still looking at it: the post is absorbed
+  for (const auto& [frame, gap] : repost_gaps(r, "lamp.bulb", bulb(sc, r), 20)) {
     if (frame < 150) {
-      EXPECT_EQ(gap, 75);
+      EXPECT_EQ(gap, posted_after(75));
       ++before;
     } else if (frame - gap >= 150) {
-      EXPECT_EQ(gap, 20);
+      // Due while the eyes still stay on it, it is posted once they have left (the nets
+      // see the line of sight of the frame before).
+      const FrameView& due = r.at(frame - gap + posted_after(20) - 1);
+      const bool stayed = angle_between_deg(bulb(sc, r) - due.eye, due.gaze) <= 2.5;
+      if (!stayed) EXPECT_EQ(gap, posted_after(20)) << "post at " << frame;
+      else EXPECT_GT(gap, posted_after(20)) << "post at " << frame;
       ++after;
     }
   }
@@ -123,12 +154,12 @@ TEST(LocomotionNet, GlancesAtTheGoalEvery100FramesAndTheGroundEvery200) {
                                       ", distractibility: 0", "  duration: 30\n  model: {latency_cv: 0}\n") +
                            "requests:\n  - {action: walk, goal: flag}\n");
   const RunResult r = run(sc, 1);
-  // Posted 100 frames after it was last seen (not while it is being looked at).
+  // Posted 100 frames after its last sample (not while it is being looked at: then it
+  // is sampled again where it is).
   EXPECT_EQ(post_frames(r, "flag").front(), 0);
-  const auto goal = repost_gaps(r, "flag");
+  const auto goal = repost_gaps(r, "flag", figure_centre(sc, r.final_state, *sc.find_figure("flag")), 100);
   int checked = 0;
   for (const auto& [frame, gap] : goal) {
-    if (r.at(frame).target == "flag") continue;  // still looking at it: the post is absorbed
     EXPECT_EQ(gap, 100) << "post at " << frame;
     ++checked;
   }
@@ -137,23 +168,28 @@ TEST(LocomotionNet, GlancesAtTheGoalEvery100FramesAndTheGroundEvery200) {
   ASSERT_GE(ground_posts.size(), 3u);
   EXPECT_EQ(ground_posts.front(), 200);  // the agent knows the ground it starts on
   std::vector<Fix> ground;
+  // Glances at the ground ahead (a refixation, issue 10, is a fixed point nearby).
   for (const auto& f : r.of(0))
-    if (f.source == "LocomotionNet" && f.kind == "point") ground.push_back(f);
+    if (f.source == "LocomotionNet" && f.kind == "point" && !f.refixation) ground.push_back(f);
   ASSERT_GE(ground.size(), 3u);
   for (const Fix& g : ground) {
     EXPECT_LT(g.point.z(), 0.01);  // a point on the ground ...
     // ... about two steps ahead of the feet, travelling with them.
     EXPECT_NEAR((g.point - r.at(g.start - 1).feet).norm(), 1.5, 1.3 / 30 + 1e-6);
   }
-  // Each post comes 200 frames after the last frame whose line of sight met the ground
-  // within 4 m of the feet (the memory refreshes only from where the eyes really point).
+  // Each post comes 200 frames after the last sample of the ground: the first frame of a
+  // stay whose line of sight meets the ground within 4 m of the feet (the memory follows
+  // where the eyes really point), and each 200 frames while it lasts.
+  const auto on_ground = [](const FrameView& f) {
+    if (f.phase == GazePhase::Saccade || f.gaze.z() >= -1e-6) return false;
+    const Vec3 g = f.eye - (f.eye.z() / f.gaze.z()) * f.gaze;
+    return std::hypot(g.x() - f.feet.x(), g.y() - f.feet.y()) < 4.0;
+  };
+  const auto samples = sample_frames(r, on_ground, 200);
   for (std::size_t k = 1; k < ground_posts.size(); ++k) {
     std::int64_t last = -1;
-    for (const auto& f : r.frames) {
-      if (f.frame >= ground_posts[k] || f.phase == GazePhase::Saccade || f.gaze.z() >= -1e-6) continue;
-      const Vec3 g = f.eye - (f.eye.z() / f.gaze.z()) * f.gaze;
-      if (std::hypot(g.x() - f.feet.x(), g.y() - f.feet.y()) < 4.0) last = f.frame;
-    }
+    for (std::int64_t e : samples)
+      if (e < ground_posts[k]) last = e;
     ASSERT_GE(last, 0);
     EXPECT_EQ(ground_posts[k] - last, 200) << "post at " << ground_posts[k];
   }
@@ -173,7 +209,7 @@ TEST(LocomotionNet, SlipperyGroundIsGlancedAtMoreOften) {
   const RunResult dry = run(load(world + "requests:\n  - {action: walk, goal: flag}\n"), 1);
   const auto count_ground = [](const RunResult& r) {
     int n = 0;
-    for (const auto& f : r.of(0)) n += f.source == "LocomotionNet" && f.kind == "point";
+    for (const auto& f : r.of(0)) n += f.source == "LocomotionNet" && f.kind == "point" && !f.refixation;
     return n;
   };
   EXPECT_EQ(post_frames(slippery, "ground").front(), 50);  // slippery_ground_threshold_frames
@@ -219,7 +255,7 @@ TEST(SearchNet, ProgressivelyMoreAccurateSaccadesThenTheTarget) {
   const RunResult r = run(sc, 1);
   std::vector<Fix> fx;
   for (const auto& f : r.of(0))
-    if (f.source == "SearchNet") fx.push_back(f);
+    if (f.source == "SearchNet" && !f.refixation) fx.push_back(f);
   ASSERT_GE(fx.size(), 3u);
   EXPECT_EQ(fx.back().kind, "figure");
   EXPECT_EQ(fx.back().target, "truck");

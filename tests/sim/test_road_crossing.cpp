@@ -16,7 +16,7 @@ const Scenario& road_crossing() {
 
 /// The beats of Figs. 4.8-4.15, each checked in order of time.
 struct Story {
-  bool light_first = false;          ///< Fig. 4.8: the yellow lamp posted and looked at first, car on PList
+  bool light_first = false;          ///< Fig. 4.8: the yellow lamp posted and looked at first
   bool road_and_table_listed = false;///< Fig. 4.9: road.right and table on IntentionList, car on PList
   std::int64_t road = -1, car = -1, table = -1, monitor_again = -1, spontaneous = -1, ball = -1;
   std::int64_t ball_seen = -1;  ///< first fixation on the ball once it flies (frame 206 on), by any net
@@ -27,8 +27,14 @@ Story tell(const RunResult& r) {
   auto fx = r.of(0);
   // Before the first saccade the eyes are on their initial line of sight (target none).
   if (!fx.empty() && fx.front().source == "none") fx.erase(fx.begin());
-  s.light_first = !fx.empty() && fx.front().target == "traffic_light.yellow" &&
-                  contains(r.at(6).intention, "traffic_light.yellow") && contains(r.at(6).plist, "car");
+  // Fig. 4.8 (frame 6 in the seed's fixed timing): the lamp is looked at first, heading
+  // IntentionList while it is. The car joins PList by Fig. 4.9 (below): with the express
+  // saccade of issue 10 the eyes reach the lamp by about 0.2 s, which leaves the car, 115
+  // degrees to the right, outside the field of view until the eyes come back.
+  s.light_first = false;
+  if (!fx.empty() && fx.front().target == "traffic_light.yellow")
+    for (std::int64_t k = fx.front().start; k < fx.front().end && !s.light_first; ++k)
+      s.light_first = contains(r.at(k).intention, "traffic_light.yellow");
   for (const auto& f : r.frames) {
     if (f.frame <= 40 && contains(f.intention, "road.right") && contains(f.intention, "table") &&
         contains(f.plist, "car"))

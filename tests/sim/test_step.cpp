@@ -62,7 +62,7 @@ TEST(Step, GoldenHashOfTheRoadCrossing) {
   const std::string run_json_tail = logs.substr(logs.find("{\n  \"program\""));
   // run.json is left out: it holds the scenario's path, which depends on the checkout.
   EXPECT_EQ(sha256_hex(logs.substr(0, logs.size() - run_json_tail.size())),
-            "05e88a8d01ef0954c7120e38d35c9125a9eaa79c21198f0c0dc5c08308e9844c");
+            "a0713860bf820854bb67216e04a96e41565d88a667e6e5b034af15f9e1567934");
 }
 
 TEST(Step, NoHeapAllocationInsideTheStep) {

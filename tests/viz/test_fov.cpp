@@ -55,7 +55,7 @@ std::vector<SpontaneousGlance> glances(const Scenario& sc, long long* renders = 
   long long nothing_new = 0;
   run_scenario(sc, 1, &fov, [&](const SimState&, const FrameLog& log) {
     for (const auto& f : log.fixations)
-      if (f.entry.source == Source::SpontaneousNet)  // not the initial line of sight (source none)
+      if (f.entry.source == Source::SpontaneousNet && !f.entry.refixation)  // not the initial line of sight (source none), nor refixations
         out.push_back({target_name(sc, f.entry, f.landed, f.point), f.point, f.start_frame});
     for (const auto& a : log.agents) nothing_new += a.nothing_new;
   });

@@ -504,6 +504,9 @@ TEST(FloorPlan, PathThroughTheFeetAndRaysInTheLevelsColours) {
   std::map<Level, std::pair<int, int>> hits;  // found, tried
   for (const FixationSample& s : r.fixations) {
     if ((s.world - s.eye).head<2>().norm() < 1.0) continue;  // too short to find its middle
+    // The walk runs north along x = 0 and its path is drawn over the rays: a ray whose middle
+    // lies under the path stroke (a glance ahead at the table) cannot be seen there.
+    if (std::abs(0.5 * (s.eye.x() + s.world.x())) < 0.4) continue;
     double x, y;
     ASSERT_TRUE(project(plan.camera, w, h, 0.5 * (s.eye + s.world), x, y));
     auto& [found, tried] = hits[s.level];
