@@ -1,6 +1,7 @@
 #include "analysis/glances.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <stdexcept>
 
@@ -219,31 +220,74 @@ std::vector<Transitions> all_transitions(const std::vector<Fixation>& fixations,
   return out;
 }
 
-IntervalStats monitor_intervals(const std::vector<Fixation>& agent_fixations, const Aoi& site, double threshold_s,
-                                double run_s) {
+namespace {
+
+/// The first t in (after, until] at which t - after reaches the threshold in force
+/// at t (spans with a threshold only); +inf when there is none.
+double first_due(const std::vector<ThresholdSpan>& spans, double after, double until) {
+  for (const auto& sp : spans) {
+    if (sp.threshold_s <= 0 || sp.to_s <= after) continue;
+    const double t = std::max(sp.from_s, after + sp.threshold_s);
+    if (t <= std::min(sp.to_s, until) + kTimeEpsilonS && t > after) return t;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+IntervalStats monitor_intervals(const std::vector<Fixation>& agent_fixations, const Aoi& site,
+                                const std::vector<ThresholdSpan>& thresholds, double run_s) {
   check_run(run_s, "monitor_intervals");
   IntervalStats s;
   s.aoi = site.name;
   if (!agent_fixations.empty()) s.agent = agent_fixations.front().agent;
-  s.threshold_s = threshold_s;
-  double last_seen = 0.0;  // the run start, then the end of each glance
+  s.thresholds = thresholds;
+  double start = 0.0;  // the monitoring start
+  for (const auto& sp : thresholds)
+    if (sp.threshold_s > 0) {
+      start = sp.from_s;
+      break;
+    }
+  // Samples: glance starts, and again each threshold in force while a glance lasts.
+  std::vector<double> samples;
   for (const auto& g : glances(agent_fixations, site)) {
-    s.intervals_s.push_back(std::max(0.0, g.start_s - last_seen));
-    last_seen = g.end_s;
+    double t = g.dwell_start_s;
+    samples.push_back(t);
+    for (;;) {
+      t = first_due(thresholds, t, g.end_s);
+      if (!std::isfinite(t) || t >= g.end_s) break;
+      samples.push_back(t);
+    }
   }
-  s.unseen_at_end_s = std::max(0.0, run_s - last_seen);
+  double last = start;
+  for (double t : samples) {
+    if (t + kTimeEpsilonS < start) continue;  // before monitoring began
+    const double v = std::max(0.0, t - last);
+    s.intervals_s.push_back(v);
+    // Over when the threshold in force fell due strictly inside the interval.
+    const double due = first_due(thresholds, last, t);
+    if (std::isfinite(due) && due + kTimeEpsilonS < t) ++s.over_threshold;
+    last = t;
+  }
+  s.unseen_at_end_s = std::max(0.0, run_s - last);
   s.count = static_cast<int>(s.intervals_s.size());
   if (s.count > 0) {
     double sum = 0, mx = 0;
     for (double v : s.intervals_s) {
       sum += v;
       mx = std::max(mx, v);
-      if (v > threshold_s + kTimeEpsilonS) ++s.over_threshold;
     }
     s.mean_s = sum / s.count;
     s.max_s = mx;
     s.share_over_threshold = static_cast<double>(s.over_threshold) / s.count;
   }
+  return s;
+}
+
+IntervalStats monitor_intervals(const std::vector<Fixation>& agent_fixations, const Aoi& site, double threshold_s,
+                                double run_s) {
+  IntervalStats s = monitor_intervals(agent_fixations, site, {{0.0, run_s, threshold_s}}, run_s);
+  s.threshold_s = threshold_s;
   return s;
 }
 

@@ -116,21 +116,36 @@ Transitions transitions(const std::vector<Fixation>& agent_fixations, const std:
 /// One per agent, sorted by agent.
 std::vector<Transitions> all_transitions(const std::vector<Fixation>& fixations, const std::vector<Aoi>& aois);
 
-/// How long a monitored site went unseen: the intervals from the end of one
-/// glance at it to the start of the next (glances() at `site`), plus the one
-/// from the run start to the first glance (0 when the first fixation of the
-/// run is on it). The time from the last glance to the end of the run is kept
-/// apart: the run cut it short, so it is not a complete interval.
+/// The threshold a monitored site was held to over [from_s, to_s): the limit
+/// threshold while the limit held; 0 while it was not monitored.
+struct ThresholdSpan {
+  double from_s = 0, to_s = 0;  ///< s
+  double threshold_s = 0;       ///< s; 0: not monitored
+};
+
+/// How often a monitored site was sampled, in the memory model's terms (sim/nets.hpp):
+/// a sample is the start of a fixation of a glance at it (dwell_start_s), and again
+/// each time the threshold in force elapses while the glance lasts. The intervals
+/// run from sample to sample, the first from the start of the first span monitored.
+/// An interval is over its threshold when, at some moment inside it, the time since
+/// its first sample exceeded the threshold then in force (+ kTimeEpsilonS). The
+/// time from the last sample to the end of the run is kept apart: the run cut it
+/// short, so it is not a complete interval.
 struct IntervalStats {
   std::string agent, aoi;
-  std::vector<double> intervals_s;   ///< s, in time order; one per glance
-  int count = 0;                     ///< intervals (= glances at the site)
+  std::vector<double> intervals_s;   ///< s, in time order; one per sample
+  int count = 0;                     ///< intervals (= samples)
   double mean_s = kNaN, max_s = kNaN;  ///< s; NaN without intervals
-  double threshold_s = 0;            ///< s, as given
-  int over_threshold = 0;            ///< intervals longer than threshold_s (+ kTimeEpsilonS)
+  double threshold_s = 0;            ///< s, the request's threshold (without a limit)
+  double limit_threshold_s = 0;      ///< s, its threshold while the limit holds (0: no limit)
+  std::vector<ThresholdSpan> thresholds;  ///< the thresholds in force over the run
+  int over_threshold = 0;            ///< intervals over the threshold in force
   double share_over_threshold = 0;   ///< over_threshold / count; 0 without intervals
-  double unseen_at_end_s = 0;        ///< s: end of the last glance (run start if none) to run_s
+  double unseen_at_end_s = 0;        ///< s: the last sample (the monitoring start if none) to run_s
 };
+IntervalStats monitor_intervals(const std::vector<Fixation>& agent_fixations, const Aoi& site,
+                                const std::vector<ThresholdSpan>& thresholds, double run_s);
+/// The same with one threshold over the whole run.
 IntervalStats monitor_intervals(const std::vector<Fixation>& agent_fixations, const Aoi& site, double threshold_s,
                                 double run_s);
 

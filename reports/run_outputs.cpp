@@ -60,6 +60,14 @@ std::vector<std::string> RunStatistics::expand(const std::vector<std::string>& n
 }
 
 void RunStatistics::on_frame(const FrameLog& log) {
+  // The threshold each monitored site is held to, as spans of equal value.
+  site_spans_.resize(log.site_threshold_s.size());
+  for (std::size_t i = 0; i < log.site_threshold_s.size(); ++i) {
+    auto& spans = site_spans_[i];
+    const double v = log.site_threshold_s[i];
+    if (spans.empty() || spans.back().threshold_s != v) spans.push_back({log.time_s, log.time_s, v});
+    spans.back().to_s = log.time_s + sc_.dt();
+  }
   for (const FixationRecord& r : log.fixations) {
     analysis::Fixation f{};
     f.agent = sc_.agents[r.agent].name;
@@ -120,15 +128,27 @@ void RunStatistics::finish(const SimState& st) {
   for (const AgentSpec& ag : sc_.agents) {
     const auto mine = analysis::fixations_of(fixations_, ag.name);
     shares_.push_back(analysis::time_shares(mine, run_s));
-    // Monitored sites against the threshold their task asked for.
+    // Monitored sites against the threshold in force over time (the limit threshold
+    // while the limit held); the k-th site of a request is its MonitorNet's k-th site.
     for (const Request& r : sc_.requests) {
       if (r.agent < 0 || sc_.agents[r.agent].name != ag.name) continue;
       if (r.action != Action::Monitor && r.action != Action::LimitMonitor) continue;
       std::vector<std::string> names;
       for (int si : r.sites) names.push_back(sc_.sites[si].name);
       if (names.empty() && r.object >= 0) names.push_back(sc_.figures[r.object].name);
-      for (const std::string& n : names)
-        intervals_.push_back(analysis::monitor_intervals(mine, {n, {n}}, r.threshold_frames * sc_.dt(), run_s));
+      int first_site = -1;
+      for (const Net& n : st.nets)
+        if (n.kind == NetKind::Monitor && n.request == r.id) first_site = n.first_site;
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        const std::size_t si = static_cast<std::size_t>(first_site) + k;
+        std::vector<analysis::ThresholdSpan> spans;
+        if (first_site >= 0 && si < site_spans_.size()) spans = site_spans_[si];
+        if (!spans.empty()) spans.back().to_s = std::min(spans.back().to_s, run_s);
+        analysis::IntervalStats v = analysis::monitor_intervals(mine, {names[k], {names[k]}}, spans, run_s);
+        v.threshold_s = r.threshold_frames * sc_.dt();
+        v.limit_threshold_s = r.limit ? r.limit_threshold_frames * sc_.dt() : 0.0;
+        intervals_.push_back(std::move(v));
+      }
     }
     if (!sc_.road_ahead.empty()) {
       const auto road = std::find_if(aois_.begin(), aois_.end(), [&](const analysis::Aoi& a) { return a.name == sc_.road_ahead; });
@@ -141,14 +161,18 @@ void RunStatistics::finish(const SimState& st) {
       }
     }
   }
-  // Achieved sampling rate: glances posted by monitoring (MonitorNet, LocomotionNet)
+  // Achieved sampling rate: glances begun by monitoring (MonitorNet, LocomotionNet)
   // that began in the trailing window, per second.
   achieved_hz_.assign(load_.size(), 0.0);
   for (std::size_t ag = 0; ag < sc_.agents.size(); ++ag) {
-    std::vector<double> starts;
-    for (const auto& f : fixations_)
-      if (f.agent == sc_.agents[ag].name && (f.source == "MonitorNet" || f.source == "LocomotionNet"))
+    std::vector<double> starts;  // glances: a refixation of the same target is not a new one
+    const std::string* prev = nullptr;
+    for (const auto& f : fixations_) {
+      if (f.agent != sc_.agents[ag].name) continue;
+      if ((f.source == "MonitorNet" || f.source == "LocomotionNet") && !(prev && *prev == f.target))
         starts.push_back(f.start_s);
+      prev = &f.target;
+    }
     std::sort(starts.begin(), starts.end());
     std::size_t lo = 0, hi = 0;
     for (std::size_t i = 0; i < load_.size(); ++i) {
@@ -245,9 +269,16 @@ std::string RunStatistics::summary_json() const {
   for (std::size_t i = 0; i < intervals_.size(); ++i) {
     const auto& v = intervals_[i];
     j += std::string(i ? "," : "") + "\n    {\"agent\": " + jstr(v.agent) + ", \"site\": " + jstr(v.aoi) +
-         ", \"threshold_s\": " + num(v.threshold_s) + ", \"intervals\": " + std::to_string(v.count) +
-         ", \"mean_interval_s\": " + num(v.mean_s) + ", \"max_interval_s\": " + num(v.max_s) +
-         ", \"share_over_threshold\": " + num(v.share_over_threshold) + "}";
+         ", \"threshold_s\": " + num(v.threshold_s) + ", \"limit_threshold_s\": " + num(v.limit_threshold_s) +
+         ", \"intervals\": " + std::to_string(v.count) + ", \"mean_interval_s\": " + num(v.mean_s) +
+         ", \"max_interval_s\": " + num(v.max_s) + ", \"over_threshold\": " + std::to_string(v.over_threshold) +
+         ", \"share_over_threshold\": " + num(v.share_over_threshold) + ",\n     \"thresholds_in_force\": [";
+    for (std::size_t k = 0; k < v.thresholds.size(); ++k)
+      j += std::string(k ? ", " : "") + "[" + num(v.thresholds[k].from_s) + ", " + num(v.thresholds[k].to_s) + ", " +
+           num(v.thresholds[k].threshold_s) + "]";
+    j += "],\n     \"intervals_s\": [";
+    for (std::size_t k = 0; k < v.intervals_s.size(); ++k) j += std::string(k ? ", " : "") + num(v.intervals_s[k]);
+    j += "]}";
   }
   j += std::string(intervals_.empty() ? "" : "\n  ") + "],\n  \"driving\": [";
   for (std::size_t i = 0; i < driving_.size(); ++i) {

@@ -88,6 +88,7 @@ class RunStatistics {
   std::vector<analysis::AoiMetrics> metrics_;
   std::vector<analysis::TimeShares> shares_;
   std::vector<analysis::IntervalStats> intervals_;
+  std::vector<std::vector<analysis::ThresholdSpan>> site_spans_;  ///< per monitored site (SimState::net_sites)
   std::vector<analysis::DrivingCriteria> driving_;
   std::vector<std::pair<int, analysis::DrivingCriteria>> driving_task_;  ///< (request, criteria over its window)
   std::vector<std::pair<std::string, std::string>> analysis_files_;

@@ -228,25 +228,37 @@ TEST(Aoi, GroupsComeLastAndResolve) {
 }
 
 TEST(Glances, MonitorIntervals) {
-  // Run of 10 s; site S. Glances at S: from 1.0 (end of X) to 1.6, from 4.4
-  // (end of Y) to 5.0, from 5.5 to 6.0. Unseen: 0 -> 1.0 = 1.0 s, 1.6 -> 4.4 =
-  // 2.8 s, 5.0 -> 5.5 = 0.5 s. Mean 4.3 / 3 = 1.4333 s, max 2.8 s; over 2 s: 1
-  // of 3. After the last glance: 10 - 6.0 = 4.0 s, kept apart.
+  // Run of 10 s; site S. Fixations on S begin at 1.2, 4.6 and 5.7: the samples of
+  // the memory model. Intervals from the start: 1.2, 3.4 and 1.1 s. Mean 5.7 / 3 =
+  // 1.9 s, max 3.4 s; over 2 s: 1 of 3. After the last sample: 10 - 5.7 = 4.3 s.
   const std::vector<Fixation> fx = {fix("X", 0.2, 1.0), fix("S", 1.2, 1.6), fix("X", 1.8, 3.0), fix("Y", 3.1, 4.4),
                                     fix("S", 4.6, 5.0), fix("X", 5.2, 5.5), fix("S", 5.7, 6.0), fix("X", 6.2, 9.0)};
   const IntervalStats s = monitor_intervals(fx, aoi("S"), 2.0, 10.0);
   ASSERT_EQ(s.count, 3);
-  EXPECT_NEAR(s.intervals_s[0], 1.0, 1e-9);
-  EXPECT_NEAR(s.intervals_s[1], 2.8, 1e-9);
-  EXPECT_NEAR(s.intervals_s[2], 0.5, 1e-9);
-  EXPECT_NEAR(s.mean_s, 4.3 / 3, 1e-9);
-  EXPECT_NEAR(s.max_s, 2.8, 1e-9);
+  EXPECT_NEAR(s.intervals_s[0], 1.2, 1e-9);
+  EXPECT_NEAR(s.intervals_s[1], 3.4, 1e-9);
+  EXPECT_NEAR(s.intervals_s[2], 1.1, 1e-9);
+  EXPECT_NEAR(s.mean_s, 1.9, 1e-9);
+  EXPECT_NEAR(s.max_s, 3.4, 1e-9);
   EXPECT_EQ(s.over_threshold, 1);
   EXPECT_NEAR(s.share_over_threshold, 1.0 / 3, 1e-12);
-  EXPECT_NEAR(s.unseen_at_end_s, 4.0, 1e-9);
-  // "Over" is strict: with 1.0 s the first interval (exactly 1.0) is not over.
-  EXPECT_EQ(monitor_intervals(fx, aoi("S"), 1.0, 10.0).over_threshold, 1);
-  EXPECT_EQ(monitor_intervals(fx, aoi("S"), 0.9, 10.0).over_threshold, 2);
+  EXPECT_NEAR(s.unseen_at_end_s, 4.3, 1e-9);
+  // "Over" is strict: with 1.1 s the last interval (exactly 1.1) is not over.
+  EXPECT_EQ(monitor_intervals(fx, aoi("S"), 1.1, 10.0).over_threshold, 2);
+  EXPECT_EQ(monitor_intervals(fx, aoi("S"), 1.0, 10.0).over_threshold, 3);
+  // The threshold in force: 2 s until 5 s, then 0.5 s (a limit holds). The interval
+  // 4.6 -> 5.7 fell due at 5.1 under the limit threshold: over; the others are not.
+  const IntervalStats lim = monitor_intervals(fx, aoi("S"), {{0, 5, 2.0}, {5, 10, 0.5}}, 10.0);
+  ASSERT_EQ(lim.count, 3);
+  EXPECT_EQ(lim.over_threshold, 2);  // 3.4 s under 2 s, and 1.1 s under 0.5 s
+  // A long glance is sampled again each time its threshold elapses (6.2 -> 9.0, 1 s).
+  const std::vector<Fixation> stay = {fix("X", 0.2, 1.0), fix("S", 6.2, 9.0)};
+  const IntervalStats st = monitor_intervals(stay, aoi("S"), {{5, 10, 1.0}}, 10.0);
+  ASSERT_EQ(st.count, 3);  // 6.2 (from the start at 5), 7.2, 8.2
+  EXPECT_NEAR(st.intervals_s[0], 1.2, 1e-9);
+  EXPECT_NEAR(st.intervals_s[1], 1.0, 1e-9);
+  EXPECT_NEAR(st.intervals_s[2], 1.0, 1e-9);
+  EXPECT_EQ(st.over_threshold, 1);
   // A site never looked at: no intervals, unseen the whole run.
   const IntervalStats never = monitor_intervals(fx, aoi("Z"), 2.0, 10.0);
   EXPECT_EQ(never.count, 0);
