@@ -694,6 +694,24 @@ ReportSummary write_report_files(const std::string& out_dir, const RecordedRun& 
          "</td><td class=\"n\">" + std::to_string(m.number_of_visits) + "</td></tr>\n";
   }
   h += "</table>\n<p>Every AOI, looked at or not, is in aoi_metrics.csv next to this report.</p>\n";
+  // Monitored sites: how well each was kept up to date (issue 10, item 4).
+  if (!stats.monitoring().empty()) {
+    h += "<h2>Monitored sites</h2>\n<table>\n<tr><th>agent</th><th>site</th><th>threshold (s)</th>"
+         "<th>at the limit (s)</th><th>samples</th><th>mean interval (s)</th><th>longest (s)</th>"
+         "<th>over the threshold in force</th></tr>\n";
+    auto n2 = [](double v) { return std::isnan(v) ? std::string("-") : fmt("%.2f", v); };
+    for (const auto& v : stats.monitoring()) {
+      h += "<tr><td>" + xml_escape(v.agent) + "</td><td>" + xml_escape(v.aoi) + "</td><td class=\"n\">" +
+           n2(v.threshold_s) + "</td><td class=\"n\">" + (v.limit_threshold_s > 0 ? n2(v.limit_threshold_s) : "-") +
+           "</td><td class=\"n\">" + std::to_string(v.count) + "</td><td class=\"n\">" + n2(v.mean_s) +
+           "</td><td class=\"n\">" + n2(v.max_s) + "</td><td class=\"n" +
+           (v.over_threshold > 0 ? " bad" : "") + "\">" + std::to_string(v.over_threshold) +
+           fmt(" (%.0f %%)", 100 * v.share_over_threshold) + "</td></tr>\n";
+    }
+    h += "</table>\n<p>A sample is a glance's first fixation on the site (and another each threshold while the "
+         "eyes stay); an interval is over when the time since its sample passed the threshold in force then, the "
+         "limit threshold while the limit held. summary.json lists the thresholds in force and every interval.</p>\n";
+  }
   // A self-check a headless browser (or a reader) can see: how many pictures decoded.
   h += "<script>\nwindow.addEventListener('load',function(){var im=document.images,n=0;"
        "for(var i=0;i<im.length;i++){if(im[i].complete&&im[i].naturalWidth>0)n++;}"
@@ -758,6 +776,16 @@ ReportSummary write_report_files(const std::string& out_dir, const RecordedRun& 
       md += "| " + md_escape(m.agent) + " | " + md_escape(m.aoi) + " | " + std::to_string(m.number_of_glances) + " | " +
             n0(m.glance_duration_mean_ms) + " | " + n0(m.total_glance_time_ms) + " | " + n0(m.dwell_time_total_ms) +
             " | " + n0(m.time_to_first_glance_ms) + " |\n";
+  if (!stats.monitoring().empty()) {
+    md += "\n## Monitored sites\n\n| agent | site | threshold (s) | at the limit (s) | samples | mean interval (s) | "
+          "longest (s) | over the threshold in force |\n|---|---|---:|---:|---:|---:|---:|---:|\n";
+    for (const auto& v : stats.monitoring())
+      md += "| " + md_escape(v.agent) + " | " + md_escape(v.aoi) + " | " + fmt("%.2f", v.threshold_s) + " | " +
+            (v.limit_threshold_s > 0 ? fmt("%.2f", v.limit_threshold_s) : std::string("-")) + " | " +
+            std::to_string(v.count) + " | " + (std::isnan(v.mean_s) ? std::string("-") : fmt("%.2f", v.mean_s)) +
+            " | " + (std::isnan(v.max_s) ? std::string("-") : fmt("%.2f", v.max_s)) + " | " +
+            std::to_string(v.over_threshold) + fmt(" (%.0f %%)", 100 * v.share_over_threshold) + " |\n";
+  }
 
   // Into place: the pictures folder, then the two documents.
   const fs::path html_tmp = out / io::temp_name("report.html"), md_tmp = out / io::temp_name("report.md");

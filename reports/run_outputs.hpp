@@ -63,6 +63,8 @@ class RunStatistics {
   const std::vector<LoadRow>& load() const { return load_; }                       ///< per frame and agent
   const std::vector<double>& achieved_hz() const { return achieved_hz_; }          ///< Hz, per load() row
   const std::vector<analysis::DrivingCriteria>& driving() const { return driving_; }
+  /// Per monitored site: its sampling intervals judged against the threshold in force.
+  const std::vector<analysis::IntervalStats>& monitoring() const { return intervals_; }
   double run_s() const { return run_s_; }                                          ///< s
 
  private:

@@ -120,6 +120,14 @@ TEST_F(Report, IsOneSelfContainedFileWithTheVerdictFirst) {
   // report.md for a terminal, its pictures in report/.
   const std::string md = slurp_file(run_dir() / "report.md");
   EXPECT_NE(md.find("## Critical events"), std::string::npos);
+  // Each monitored site, judged against the threshold in force (the yellow lamp: 3 s, 1.5 s
+  // while it is lit), in both documents and as summary.json says.
+  EXPECT_NE(html.find("<h2>Monitored sites</h2>"), std::string::npos);
+  EXPECT_NE(html.find("<td>traffic_light.yellow</td><td class=\"n\">3.00</td><td class=\"n\">1.50</td>"),
+            std::string::npos);
+  EXPECT_NE(md.find("| stanley | traffic\\_light.yellow | 3.00 | 1.50 | "), std::string::npos);
+  EXPECT_NE(summary.find("\"site\": \"traffic_light.yellow\", \"threshold_s\": 3.0000, \"limit_threshold_s\": 1.5000"),
+            std::string::npos);
   for (const char* f : {"heatmap_scene.png", "floor_plan.png", "timeline_stanley.png", "load_stanley.png", "animation.webm"}) {
     EXPECT_TRUE(fs::exists(run_dir() / "report" / f)) << f;
   }
