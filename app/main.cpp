@@ -511,8 +511,14 @@ int cmd_run(const std::vector<std::string>& args) {
                                                });
     if (shown) std::fprintf(stderr, "\n");
     stats.finish(st);
-    ava::reports::write_files_atomically(*out, stats.files());
-    writer.commit(st, st.fov ? st.fov->name() : "none");
+    {
+      // Logs and statistics go into place as one set: a signal waits for all of them.
+      ava::reports::StagedFiles staged(*out, stats.files());
+      writer.stage(st, st.fov ? st.fov->name() : "none");
+      ava::io::CommitGuard commit;
+      staged.rename_all();
+      writer.rename_staged();
+    }
     if (!quiet) std::cout << stats.table();
     if (recorder) {
       ava::reports::RecordedRun run;

@@ -70,6 +70,18 @@ int run_monte_carlo_command(const MonteCarloArgs& a) {
   const bool created = lock->created();
   const bool progress = !a.quiet && isatty(STDERR_FILENO);
   std::vector<reports::MonteCarloBlock> blocks;
+  // Kept runs go to a folder of this process's own, renamed to runs/ together with
+  // monte_carlo.json: an interrupted run leaves the previous runs/ and result whole.
+  const fs::path runs_dir = fs::path(a.out) / "runs", runs_new = fs::path(a.out) / io::temp_name(".runs"),
+                 runs_old = fs::path(a.out) / io::temp_name(".runs.old");
+  const io::TempGuard runs_new_guard(runs_new.string()), runs_old_guard(runs_old.string());
+  struct RemoveOnExit {  // an error leaves no half-made runs folder either
+    fs::path p;
+    ~RemoveOnExit() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } const remove_new{runs_new};
   try {
     for (std::size_t b = 0; b < scenarios.size(); ++b) {
       const Scenario& sc = scenarios[b].second;
@@ -83,7 +95,7 @@ int run_monte_carlo_command(const MonteCarloArgs& a) {
           return std::make_unique<viz::OsmesaFieldOfView>(s);
         };
       if (a.keep_runs) {
-        fs::path dir = fs::path(a.out) / "runs";
+        fs::path dir = runs_new;
         if (a.set) dir /= "set_" + std::to_string(b);
         opt.keep_runs_dir = dir.string();
       }
@@ -92,8 +104,16 @@ int run_monte_carlo_command(const MonteCarloArgs& a) {
                   << " run(s) on " << a.jobs << " thread(s)\n";
       blocks.push_back({scenarios[b].first, opt.first_seed, reports::run_monte_carlo(sc, opt)});
     }
-    reports::write_files_atomically(a.out, {{"monte_carlo.csv", reports::monte_carlo_csv(blocks)},
-                                            {"monte_carlo.json", reports::monte_carlo_json(scenarios[0].second, blocks, file_sha256)}});
+    reports::StagedFiles staged(a.out, {{"monte_carlo.csv", reports::monte_carlo_csv(blocks)},
+                                        {"monte_carlo.json", reports::monte_carlo_json(scenarios[0].second, blocks, file_sha256)}});
+    {
+      // One set: the result, and runs/ of these runs only (an older runs/ would not match it).
+      io::CommitGuard commit;
+      staged.rename_all();
+      if (fs::exists(runs_dir)) fs::rename(runs_dir, runs_old);
+      if (a.keep_runs) fs::rename(runs_new, runs_dir);
+    }
+    fs::remove_all(runs_old);
   } catch (const viz::MeshError& e) {
     std::cerr << scenarios[0].second.path << ": " << e.what() << "\n";
     if (created) fs::remove_all(a.out, ec);

@@ -58,8 +58,11 @@ MetricMap run_one(const Scenario& sc, std::uint64_t seed, FieldOfView* fov, cons
     stats.on_frame(log);
   });
   stats.finish(st);
-  write_files_atomically(dir.string(), stats.files());
-  writer.commit(st, st.fov ? st.fov->name() : "none");
+  StagedFiles staged(dir.string(), stats.files());
+  writer.stage(st, st.fov ? st.fov->name() : "none");
+  io::CommitGuard commit;  // logs and statistics as one set
+  staged.rename_all();
+  writer.rename_staged();
   return stats.metrics();
 }
 

@@ -419,28 +419,36 @@ std::map<std::string, double> RunStatistics::metrics() const {
   return m;
 }
 
-void write_files_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {
+StagedFiles::StagedFiles(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {
   namespace fs = std::filesystem;
-  std::vector<fs::path> tmp;
-  std::vector<std::unique_ptr<io::TempGuard>> guards;
-  try {
-    for (const auto& [name, text] : files) {
-      const fs::path p = fs::path(dir) / io::temp_name("." + name);
-      guards.push_back(std::make_unique<io::TempGuard>(p.string()));
-      std::FILE* f = std::fopen(p.c_str(), "wb");
-      if (!f) throw io::WriteError(p.string(), std::strerror(errno));
-      tmp.push_back(p);
-      const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-      const int e = errno;
-      if (std::fclose(f) != 0 || !ok) throw io::WriteError(p.string(), std::strerror(ok ? errno : e));
-    }
-  } catch (...) {
-    std::error_code ec;
-    for (const auto& p : tmp) fs::remove(p, ec);
-    throw;
+  for (const auto& [name, text] : files) {
+    const std::string p = (fs::path(dir) / io::temp_name("." + name)).string();
+    guards_.push_back(std::make_unique<io::TempGuard>(p));
+    std::FILE* f = std::fopen(p.c_str(), "wb");
+    if (!f) throw io::WriteError(p, std::strerror(errno));
+    tmp_.push_back(p);
+    final_.push_back((fs::path(dir) / name).string());
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    const int e = errno;
+    if (std::fclose(f) != 0 || !ok) throw io::WriteError(p, std::strerror(ok ? errno : e));
   }
+}
+
+StagedFiles::~StagedFiles() {
+  if (renamed_) return;
+  std::error_code ec;
+  for (const auto& p : tmp_) std::filesystem::remove(p, ec);
+}
+
+void StagedFiles::rename_all() {
+  for (std::size_t i = 0; i < tmp_.size(); ++i) std::filesystem::rename(tmp_[i], final_[i]);
+  renamed_ = true;
+}
+
+void write_files_atomically(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {
+  StagedFiles staged(dir, files);
   io::CommitGuard commit;  // a signal waits until every file is in place
-  for (std::size_t i = 0; i < files.size(); ++i) fs::rename(tmp[i], fs::path(dir) / files[i].first);
+  staged.rename_all();
 }
 
 }  // namespace ava::reports

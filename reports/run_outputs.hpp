@@ -5,6 +5,7 @@
 // (temporary names, then renames) at commit.
 #pragma once
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "analysis/critical.hpp"
 #include "analysis/glances.hpp"
 #include "analysis/log.hpp"
+#include "io/output.hpp"
 #include "sim/scenario.hpp"
 #include "sim/step.hpp"
 
@@ -94,6 +96,24 @@ class RunStatistics {
   std::vector<analysis::DrivingCriteria> driving_;
   std::vector<std::pair<int, analysis::DrivingCriteria>> driving_task_;  ///< (request, criteria over its window)
   std::vector<std::pair<std::string, std::string>> analysis_files_;
+};
+
+/// Files written under temporary names in a folder, to be renamed into place
+/// together (removed if a signal or an error comes first).
+class StagedFiles {
+ public:
+  /// Writes `files` into `dir` under temporary names; throws io::WriteError.
+  StagedFiles(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);
+  ~StagedFiles();  ///< removes the temporaries not renamed
+  StagedFiles(const StagedFiles&) = delete;
+  StagedFiles& operator=(const StagedFiles&) = delete;
+  /// Renames them all into place; call with an io::CommitGuard held.
+  void rename_all();
+
+ private:
+  std::vector<std::string> tmp_, final_;
+  std::vector<std::unique_ptr<io::TempGuard>> guards_;
+  bool renamed_ = false;
 };
 
 /// Writes `files` into `dir` under temporary names, then renames them all.

@@ -298,6 +298,12 @@ std::string run_json(const Scenario& sc, const SimState& st, const std::string& 
 }
 
 void RunWriter::commit(const SimState& st, const std::string& fov_name) {
+  stage(st, fov_name);
+  io::CommitGuard commit;  // a signal waits until all three are in place
+  rename_staged();
+}
+
+void RunWriter::stage(const SimState& st, const std::string& fov_name) {
   fixation_rows();
   std::FILE* js = open_or_throw(tmp_[2]);
   const std::string j = run_json(sc_, st, fov_name, nothing_new_);
@@ -314,7 +320,9 @@ void RunWriter::commit(const SimState& st, const std::string& fov_name) {
     f = nullptr;
     if (!flushed || !closed_ok) throw io::WriteError(tmp_[i], std::strerror(flushed ? errno : e));
   }
-  io::CommitGuard commit;  // a signal waits until all three are in place
+}
+
+void RunWriter::rename_staged() {
   for (std::size_t i = 0; i < tmp_.size(); ++i) fs::rename(tmp_[i], final_[i]);
   committed_ = true;
 }

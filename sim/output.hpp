@@ -44,6 +44,11 @@ class RunWriter {
   void on_frame(const FrameLog& log);
   /// Writes run.json and renames everything into place.
   void commit(const SimState& st, const std::string& fov_name);
+  /// commit() in two halves, so that a caller can rename these files together with
+  /// others under one io::CommitGuard: stage() writes and closes every temporary,
+  /// rename_staged() (called with the guard held) puts them in place.
+  void stage(const SimState& st, const std::string& fov_name);
+  void rename_staged();
 
  private:
   void fixation_rows();

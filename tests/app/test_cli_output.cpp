@@ -116,6 +116,37 @@ TEST_F(CliOutput, SigintMidRunLeavesThePreviousOutputWholeAndNoTemporaries) {
   }
 }
 
+TEST_F(CliOutput, SigintMidMonteCarloKeepsThePreviousRunsFolderAndResult) {
+  // --keep-runs wrote new runs/ folders beside the old monte_carlo.json when interrupted.
+  const fs::path out = tmp_ / "mc";
+  ASSERT_EQ(ava({"run", "scenarios/road_crossing.yaml", "--out", out.string(), "--runs", "3", "--keep-runs", "--quiet",
+                 "--object-contrast"}).status, 0);
+  const auto before = contents(out);
+  const auto runs_before = contents(out / "runs");
+  ASSERT_EQ(runs_before.size(), 3u);
+  std::string tag;
+  const pid_t p = start({"run", (tmp_ / "long.yaml").string(), "--out", out.string(), "--runs", "50", "--keep-runs",
+                         "--seed", "100", "--quiet", "--object-contrast"}, tag);
+  ASSERT_TRUE(appears(out, ".runs.tmp-ava-" + std::to_string(p)));
+  ASSERT_TRUE(appears(out / (".runs.tmp-ava-" + std::to_string(p)), "seed_"));
+  ::kill(p, SIGINT);
+  int got = 0;
+  wait(p, tag, &got);
+  EXPECT_EQ(got, SIGINT);
+  EXPECT_TRUE(contents(out) == before) << "the interrupted Monte Carlo changed the folder";
+  EXPECT_TRUE(contents(out / "runs") == runs_before);
+  // Finished, a new result replaces runs/ whole; without --keep-runs it leaves none.
+  ASSERT_EQ(ava({"run", "scenarios/road_crossing.yaml", "--out", out.string(), "--runs", "2", "--seed", "7",
+                 "--keep-runs", "--quiet", "--object-contrast"}).status, 0);
+  const auto runs_after = contents(out / "runs");
+  EXPECT_EQ(runs_after.size(), 2u);
+  EXPECT_EQ(runs_after.count("seed_7"), 1u);
+  ASSERT_EQ(ava({"run", "scenarios/road_crossing.yaml", "--out", out.string(), "--runs", "2", "--quiet",
+                 "--object-contrast"}).status, 0);
+  EXPECT_FALSE(fs::exists(out / "runs"));
+  for (const auto& [name, text] : contents(out)) EXPECT_EQ(name.find(".tmp-ava"), std::string::npos) << name;
+}
+
 TEST_F(CliOutput, SigintMidReportEndsItsXvfbAndLeavesNoTemporaries) {
   if (::access("/usr/bin/Xvfb", X_OK) != 0) GTEST_SKIP() << "no Xvfb";
   const fs::path out = tmp_ / "out";
