@@ -100,9 +100,9 @@ std::string transitions_csv(const std::vector<Transitions>& per_agent) {
   };
   std::vector<Row> rows;
   for (const auto& t : per_agent)
-    for (std::size_t i = 0; i < t.labels.size(); ++i)
-      for (std::size_t j = 0; j < t.labels.size(); ++j)
-        if (t.counts[i][j] > 0) rows.push_back({&t.agent, &t.labels[i], &t.labels[j], t.counts[i][j], t.probability[i][j]});
+    for (const auto& l : t.links)
+      rows.push_back({&t.agent, &t.labels[static_cast<std::size_t>(l.from)], &t.labels[static_cast<std::size_t>(l.to)],
+                      l.count, l.probability});
   std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
     return std::tie(*a.agent, *a.from, *a.to) < std::tie(*b.agent, *b.from, *b.to);
   });

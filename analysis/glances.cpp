@@ -176,18 +176,25 @@ std::vector<AoiMetrics> all_aoi_metrics(const std::vector<Fixation>& fixations, 
   return out;
 }
 
-int Transitions::count(const std::string& from, const std::string& to) const {
+const Transitions::Link* Transitions::find(const std::string& from, const std::string& to) const {
   const auto f = std::find(labels.begin(), labels.end(), from);
   const auto t = std::find(labels.begin(), labels.end(), to);
-  if (f == labels.end() || t == labels.end()) return 0;
-  return counts[static_cast<std::size_t>(f - labels.begin())][static_cast<std::size_t>(t - labels.begin())];
+  if (f == labels.end() || t == labels.end()) return nullptr;
+  const Link key{static_cast<int>(f - labels.begin()), static_cast<int>(t - labels.begin()), 0, 0};
+  const auto it = std::lower_bound(links.begin(), links.end(), key, [](const Link& a, const Link& b) {
+    return a.from != b.from ? a.from < b.from : a.to < b.to;
+  });
+  return it != links.end() && it->from == key.from && it->to == key.to ? &*it : nullptr;
+}
+
+int Transitions::count(const std::string& from, const std::string& to) const {
+  const Link* l = find(from, to);
+  return l ? l->count : 0;
 }
 
 double Transitions::prob(const std::string& from, const std::string& to) const {
-  const auto f = std::find(labels.begin(), labels.end(), from);
-  const auto t = std::find(labels.begin(), labels.end(), to);
-  if (f == labels.end() || t == labels.end()) return 0;
-  return probability[static_cast<std::size_t>(f - labels.begin())][static_cast<std::size_t>(t - labels.begin())];
+  const Link* l = find(from, to);
+  return l ? l->probability : 0.0;
 }
 
 Transitions transitions(const std::vector<Fixation>& agent_fixations, const std::vector<Aoi>& aois) {
@@ -198,19 +205,25 @@ Transitions transitions(const std::vector<Fixation>& agent_fixations, const std:
   if (!agent_fixations.empty()) t.agent = agent_fixations.front().agent;
   t.labels = sequence_names(aois);
   if (!any_other) t.labels.pop_back();
-  const std::size_t n = t.labels.size();
-  t.counts.assign(n, std::vector<int>(n, 0));
-  t.probability.assign(n, std::vector<double>(n, 0.0));
   // Glance level: a transition is a change of primary AOI between consecutive fixations.
   for (std::size_t i = 1; i < label.size(); ++i)
-    if (label[i] != label[i - 1])
-      ++t.counts[static_cast<std::size_t>(label[i - 1])][static_cast<std::size_t>(label[i])];
-  for (std::size_t r = 0; r < n; ++r) {
-    int sum = 0;
-    for (int c : t.counts[r]) sum += c;
-    if (sum > 0)
-      for (std::size_t c = 0; c < n; ++c) t.probability[r][c] = static_cast<double>(t.counts[r][c]) / sum;
+    if (label[i] != label[i - 1]) t.links.push_back({label[i - 1], label[i], 1, 0.0});
+  std::sort(t.links.begin(), t.links.end(),
+            [](const auto& a, const auto& b) { return a.from != b.from ? a.from < b.from : a.to < b.to; });
+  // Merge equal links, then divide by each row's sum.
+  std::vector<Transitions::Link> merged;
+  for (const auto& l : t.links) {
+    if (!merged.empty() && merged.back().from == l.from && merged.back().to == l.to) ++merged.back().count;
+    else merged.push_back(l);
   }
+  for (std::size_t b = 0; b < merged.size();) {
+    std::size_t e = b;
+    int sum = 0;
+    while (e < merged.size() && merged[e].from == merged[b].from) sum += merged[e++].count;
+    for (std::size_t k = b; k < e; ++k) merged[k].probability = static_cast<double>(merged[k].count) / sum;
+    b = e;
+  }
+  t.links = std::move(merged);
   return t;
 }
 

@@ -105,12 +105,18 @@ std::vector<AoiMetrics> all_aoi_metrics(const std::vector<Fixation>& fixations, 
 /// Glance-to-glance transitions of one agent over glance_sequence(): rows
 /// "from", columns "to". The diagonal is 0 (self-transitions excluded, SAE J2396).
 struct Transitions {
+  /// One observed link: sparse, so memory grows with the glances, not with AOIs squared.
+  struct Link {
+    int from = 0, to = 0;    ///< indices into labels
+    int count = 0;           ///< > 0
+    double probability = 0;  ///< count / the row's sum (J2396 "link value probability")
+  };
   std::string agent;
   std::vector<std::string> labels;  ///< the AOIs' names in the given order, then kOtherAoi if a glance is on none
-  std::vector<std::vector<int>> counts;          ///< [from][to]
-  std::vector<std::vector<double>> probability;  ///< counts / row sum (J2396 "link value probability"); 0 for a row with none
+  std::vector<Link> links;          ///< the links that occur, sorted by (from, to); every other count is 0
   int count(const std::string& from, const std::string& to) const;      ///< 0 for unknown labels
-  double prob(const std::string& from, const std::string& to) const;    ///< 0 for unknown labels
+  double prob(const std::string& from, const std::string& to) const;    ///< 0 for unknown labels and empty rows
+  const Link* find(const std::string& from, const std::string& to) const;  ///< nullptr when it never occurred
 };
 Transitions transitions(const std::vector<Fixation>& agent_fixations, const std::vector<Aoi>& aois);
 /// One per agent, sorted by agent.

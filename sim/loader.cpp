@@ -37,6 +37,13 @@ constexpr double kMaxCoord = 1e6;               // m
 constexpr double kMaxSize = 1e4;                // m
 constexpr double kMaxSeconds = 86400;           // one day
 constexpr double kMaxFrames = 1e6;
+// Memory of a run's statistics (reports/run_outputs.cpp), measured on this project's
+// crowd scenarios (1000 agents x 2000 AOIs: 1.1 GB; 200 agents x 3600 frames: 0.35 GB),
+// rounded up: per agent and AOI (aoi_metrics rows and their CSV) and per agent and frame
+// (load rows, achieved rates, fixations and their CSVs).
+constexpr double kStatisticsBytesPerAgentAoi = 600;
+constexpr double kStatisticsBytesPerAgentFrame = 350;
+constexpr double kMaxStatisticsBytes = 4e9;  ///< the documented bound of one run
 constexpr double kShoulderBelowEyes = 0.25;     // m, shoulder height = eye height - this
 constexpr double kReachLean = 0.3;              // m a step or lean adds to arm reach
 constexpr double kHeadAboveEyes = 0.12;         // m, body cylinder top above the eyes
@@ -346,6 +353,7 @@ class Loader {
   std::string aoi_member(const Val& v) const;
 
   void claim_name(const Val& v, const std::string& name, const char* kind);
+  void check_memory(const Val& agents_val) const;
   int figure_ref(const Val& v, const char* role) const;
   int site_ref(const Val& v, std::string_view name, int object, int goal_figure) const;
   TargetRef goal_ref(const Val& v) const;
@@ -1692,10 +1700,10 @@ Scenario Loader::run() {
     if (auto t = w.opt("terrain"))
       for (auto& it : list(*t, kMaxItems, "terrain patches")) terrain(named(it, "world.terrain"));
   }
+  const Val agents_val = m.req("agents", " (a list of at least one agent)");
   {
-    const Val av = m.req("agents", " (a list of at least one agent)");
-    const auto items = list(av, kMaxItems, "agents");
-    if (items.empty()) fail(av, "expected at least one agent");
+    const auto items = list(agents_val, kMaxItems, "agents");
+    if (items.empty()) fail(agents_val, "expected at least one agent");
     for (const auto& it : items) agent(named(it, "agents"));
   }
   // Obstacles are placed where they start; an agent cannot start inside one.
@@ -1744,7 +1752,26 @@ Scenario Loader::run() {
     const auto items = list(*v, kMaxItems, "critical events");
     for (const auto& it : items) critical_event(named(it, "critical_events"));
   }
+  check_memory(agents_val);
   return std::move(sc_);
+}
+
+// The statistics of a run hold a row per agent and area of interest and a few per
+// agent and frame; what they would need beyond kMaxStatisticsBytes is refused here
+// rather than found out by the kernel's OOM killer (README, "Limits").
+void Loader::check_memory(const Val& agents_val) const {
+  const double agents = static_cast<double>(sc_.agents.size());
+  const double aois = static_cast<double>(sc_.figures.size() + sc_.sites.size() + sc_.aois.size());  // bodies and heads are figures and sites
+  const double frames = static_cast<double>(sc_.frame_count());
+  const double bytes = kStatisticsBytesPerAgentAoi * agents * aois + kStatisticsBytesPerAgentFrame * agents * frames;
+  if (bytes <= kMaxStatisticsBytes) return;
+  char msg[400];
+  std::snprintf(msg, sizeof msg,
+                "%.0f agents, %.0f areas of interest (figures, sites and groups, bodies and heads included) and %.0f frames need "
+                "about %.1f GB for the run's statistics; the bound is %.0f GB (README, \"Limits\"): use fewer agents "
+                "or figures, or a shorter run",
+                agents, aois, frames, bytes / 1e9, kMaxStatisticsBytes / 1e9);
+  fail(agents_val, msg);
 }
 
 // A figure, a site ("figure.site") or an AOI group defined before it.

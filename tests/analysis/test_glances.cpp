@@ -133,11 +133,11 @@ TEST(Glances, TransitionsOfTheExample) {
   EXPECT_DOUBLE_EQ(t.prob("A", "B"), 0.5);
   EXPECT_DOUBLE_EQ(t.prob("A", "C"), 0.5);
   EXPECT_DOUBLE_EQ(t.prob("B", "A"), 1.0);
-  for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(t.probability[2][j], 0.0);
+  for (const char* to : {"A", "B", "C"}) EXPECT_EQ(t.prob("C", to), 0.0);
   int total = 0;
-  for (const auto& row : t.counts)
-    for (int c : row) total += c;
+  for (const auto& l : t.links) total += l.count;
   EXPECT_EQ(total, 3);
+  EXPECT_EQ(t.links.size(), 3u);  // only the links that occur are stored
 
   const auto seq = glance_sequence(fx, aois);
   ASSERT_EQ(seq.size(), 4u);

@@ -708,5 +708,22 @@ TEST(LoaderErrors, MonitoringFromTheSignalAndTheTimerModel) {
   EXPECT_DOUBLE_EQ(sc.requests[0].limit_threshold_frames, 37.5 * 0.5);
 }
 
+
+TEST(LoaderErrors, AScenarioWhoseStatisticsWouldNotFitIsRefusedAtItsAgents) {
+  // issue 11: 1000 agents over 600 s would need about 7.5 GB of statistics (README,
+  // "Limits": 4 GB); the same crowd for 100 s fits.
+  auto crowd = [](int seconds) {
+    std::string y = "ava: 1\nsettings: {duration: " + std::to_string(seconds) + "}\nagents:\n";
+    for (int i = 0; i < 1000; ++i)
+      y += "  - {name: a" + std::to_string(i) + ", position: [" + std::to_string(i % 100) + ", " +
+           std::to_string(i / 100) + "]}\n";
+    return y;
+  };
+  EXPECT_ERROR(crowd(600), 4, 3,
+               "1000 agents, 2000 areas of interest (figures, sites and groups, bodies and heads included) and 18000 "
+               "frames need about 7.5 GB for the run's statistics; the bound is 4 GB");
+  EXPECT_NO_THROW(load_scenario_text(crowd(100), "ok.yaml"));
+}
+
 }  // namespace
 }  // namespace ava
