@@ -7,16 +7,39 @@
 
 #include <algorithm>
 #include <stdexcept>
+#ifdef AVA_SANITIZE
+#include <dlfcn.h>
+#include <limits.h>
+
+#include <string>
+#endif
 
 #include "viz/headless.hpp"
 #include "viz/png.hpp"
 
 namespace ava::viz {
 
+#ifdef AVA_SANITIZE
+namespace {
+// LeakSanitizer scans the globals of loaded libraries only, and GLX unloads
+// Mesa's driver when a display closes: what only its globals held would then
+// read as leaked from an unknown module. Keep them loaded in this build.
+void keep_gl_drivers_loaded() {
+  void* glx = dlopen("libGLX_mesa.so.0", RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+  char dir[PATH_MAX] = {};
+  if (!glx || dlinfo(glx, RTLD_DI_ORIGIN, dir) != 0) return;
+  dlopen((std::string(dir) + "/dri/swrast_dri.so").c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+}
+}  // namespace
+#endif
+
 vtkSmartPointer<vtkRenderWindow> make_offscreen_window(const XDisplay& d, int width, int height) {
   if (d.name().empty()) throw std::logic_error("make_offscreen_window: no display");
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
     throw std::invalid_argument("render window size out of [16, 8192]");
+#ifdef AVA_SANITIZE
+  keep_gl_drivers_loaded();
+#endif
   auto win = vtkSmartPointer<vtkRenderWindow>::New();
   win->SetOffScreenRendering(1);
   win->SetMultiSamples(0);
