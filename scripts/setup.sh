@@ -3,7 +3,8 @@
 # packages (apt), configures and builds AVA, then either runs the default
 # scenario into out/ or, with --test, runs the whole test suite.
 #   scripts/setup.sh           build, then: ava run scenarios/road_crossing.yaml --out out/road_crossing --report
-#   scripts/setup.sh --test    build, then: the fuzz targets for 60 s each and ctest (every test)
+#   scripts/setup.sh --test    build, then: the fuzz targets for 60 s each, ctest (every test), and
+#                              ctest again in build-asan/ (AddressSanitizer + UndefinedBehaviorSanitizer)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -38,14 +39,36 @@ if ((${#missing[@]})); then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
+# Each phase's wall time, for CI's log.
+phase() { echo "setup: $1 took $(($(date +%s) - $2)) s" >&2; }
+t=$(date +%s)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build -j "$jobs"
+phase build "$t"
 
 if [ "$mode" = test ]; then
   # The libFuzzer targets, 60 s each on the shipped files (scripts/fuzz.sh; clang, build-fuzz/).
+  t=$(date +%s)
   scripts/fuzz.sh 60
+  phase fuzzing "$t"
   # No display in tests: everything must run headless.
+  t=$(date +%s)
   env -u DISPLAY ctest --test-dir build --output-on-failure -j "$jobs"
+  phase ctest "$t"
+  # The whole suite again under ASan+UBSan; -O1 keeps it fast enough, no benchmarks.
+  t=$(date +%s)
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+        -DAVA_SANITIZE=ON -DAVA_BUILD_BENCH=OFF >/dev/null
+  cmake --build build-asan -j "$jobs"
+  phase "sanitizer build" "$t"
+  # Any report fails its test (the CLI tests' children inherit this too).
+  # Leaks inside system libraries only are suppressed: scripts/lsan.supp.
+  t=$(date +%s)
+  env -u DISPLAY ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:strict_init_order=1 \
+      LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0" \
+      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      ctest --test-dir build-asan --output-on-failure -j "$jobs"
+  phase "sanitizer ctest" "$t"
 else
   ./build/app/ava run scenarios/road_crossing.yaml --out out/road_crossing --report
   echo "setup: wrote the logs, statistics and report of the road crossing into out/road_crossing/ (open report.html)"
