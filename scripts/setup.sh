@@ -63,8 +63,12 @@ if [ "$mode" = test ]; then
   phase "sanitizer build" "$t"
   # Any report fails its test (the CLI tests' children inherit this too).
   # Leaks inside system libraries only are suppressed: scripts/lsan.supp.
+  # intercept_tls_get_addr=0: GCC 12's LeakSanitizer records a bogus dynamic-TLS
+  # range once Mesa's GLX driver is kept loaded (viz/offscreen.cpp) and its
+  # tracer crashes scanning it at exit; untracked, dynamic TLS is no root,
+  # which can only add leak reports, never hide one.
   t=$(date +%s)
-  env -u DISPLAY ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:strict_init_order=1 \
+  env -u DISPLAY ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:strict_init_order=1:intercept_tls_get_addr=0 \
       LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0" \
       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir build-asan --output-on-failure -j "$jobs"
