@@ -19,24 +19,15 @@
 #include "sim/output.hpp"
 #include "sim/run.hpp"
 #include "sim/world.hpp"
+#include "tests/reports/shipped_scenarios.hpp"
 
 namespace fs = std::filesystem;
 using namespace ava;
+using ava::testing::shipped_scenarios;
 
 namespace {
 
 constexpr int kSeeds = 40;  ///< seeds 1..40 of every shipped scenario
-
-std::vector<std::string> shipped_scenarios() {
-  std::vector<std::string> out;
-  for (const char* dir : {"/scenarios", "/scenarios/load"})
-    for (const auto& e : fs::directory_iterator(std::string(AVA_SOURCE_DIR) + dir)) {
-      const std::string p = e.path().string();
-      if (e.path().extension() == ".yaml" && p.find(".expect.") == std::string::npos) out.push_back(p);
-    }
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 const std::vector<Scenario>& scenarios() {
   static const std::vector<Scenario> all = [] {

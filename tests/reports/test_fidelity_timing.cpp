@@ -15,6 +15,7 @@
 
 #include "reports/run_outputs.hpp"
 #include "tests/sim/run_fixture.hpp"
+#include "tests/reports/shipped_scenarios.hpp"
 
 namespace fs = std::filesystem;
 using namespace ava;
@@ -25,17 +26,6 @@ namespace {
 constexpr int kSeeds = 40;  ///< seeds 1..40
 
 std::string src(const std::string& rel) { return std::string(AVA_SOURCE_DIR) + "/" + rel; }
-
-std::vector<std::string> shipped_scenarios() {
-  std::vector<std::string> out;
-  for (const char* dir : {"/scenarios", "/scenarios/load"})
-    for (const auto& e : fs::directory_iterator(std::string(AVA_SOURCE_DIR) + dir)) {
-      const std::string p = e.path().string();
-      if (e.path().extension() == ".yaml" && p.find(".expect.") == std::string::npos) out.push_back(p);
-    }
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 struct Moments {
   std::size_t n = 0;
